@@ -1,0 +1,116 @@
+"""Inverse dynamics of a whole trajectory: efforts, interface loads and pin forces, batched.
+
+Inputs are the active joints' motion, arrays (N, n_active). Closed-chain modules first solve
+their passive joints (engine.loops); the tree passes (engine.tree) then run on all tree
+coordinates, and virtual work projects tree efforts onto the actuators. Samples are processed
+in chunks so that memory stays flat for long trajectories.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import loops
+from .base_motion import BaseMotion
+from .errors import MBMAPError
+from .model import Model
+from .tree import backward, forward
+
+DEFAULT_CHUNK = 2048
+
+
+def check_motion(model: Model, q, qd, qdd):
+    """Contiguous float64 (N, n_active) arrays; raises naming the array and the first bad sample."""
+    out = []
+    for name, arr in (("q", q), ("qd", qd), ("qdd", qdd)):
+        a = np.ascontiguousarray(arr, dtype=float)
+        if a.ndim == 1 and model.n_active == 1:
+            a = a[:, None]
+        if a.ndim != 2 or a.shape[1] != model.n_active:
+            raise MBMAPError(f"{name}: expected shape (N, {model.n_active}) for the robot's "
+                             f"{model.n_active} active joints, got {a.shape}")
+        bad = ~np.all(np.isfinite(a), axis=1)
+        if bad.any():
+            raise MBMAPError(f"{name}: not finite at sample {int(np.nonzero(bad)[0][0])}")
+        out.append(a)
+    if not out[0].shape == out[1].shape == out[2].shape:
+        raise MBMAPError(f"q, qd, qdd have different lengths: {out[0].shape[0]}, "
+                         f"{out[1].shape[0]}, {out[2].shape[0]}")
+    return out
+
+
+def base_frame_motion(model: Model, base: BaseMotion | None, n: int, *, velocities=False):
+    """Base-frame ω, ω̇, a − g (and v) as (3, n) arrays in the first module's input frame."""
+    RT = model.base_rotation.T
+    if base is None or base.is_still:
+        zero = np.zeros((3, n))
+        a0 = np.repeat((RT @ -model.gravity)[:, None], n, axis=1)
+        return zero, zero, a0, (zero if velocities else None)
+    w, wd, acc, vel = base.sampled(n)
+    a0 = RT @ (acc - model.gravity).T
+    v0 = RT @ vel.T if velocities else None
+    return RT @ w.T, RT @ wd.T, a0, v0
+
+
+def actuator_efforts(model: Model, tau_rigid, qd, qdd):
+    """(joint-side, motor-side) efforts (N, n_active) from rigid-body efforts and the actuators."""
+    G = np.array([a.gear_ratio for a in model.actuators])
+    Jm = np.array([a.rotor_inertia for a in model.actuators])
+    B = np.array([a.viscous for a in model.actuators])
+    Tc = np.array([a.coulomb for a in model.actuators])
+    tau_m = tau_rigid / G + Jm * G * qdd + B * G * qd + Tc * np.sign(qd)
+    return G * tau_m, tau_m
+
+
+def inverse_dynamics(model: Model, q, qd, qdd, base: BaseMotion | None = None, *,
+                     chunk: int = DEFAULT_CHUNK, times=None) -> np.ndarray:
+    """Rigid-body active-joint efforts (N, n_active) [N m / N] for the motion q, qd, qdd
+    (N, n_active). `times` (N,) [s] only names samples in error messages."""
+    q, qd, qdd = check_motion(model, q, qd, qdd)
+    n_total = q.shape[0]
+    tau = np.empty((n_total, model.n_active))
+    for start in range(0, n_total, chunk):
+        stop = min(start + chunk, n_total)
+        sl = slice(start, stop)
+        b = base.slice(start, stop, n_total) if base is not None else None
+        out = evaluate_chunk(model, q[sl], qd[sl], qdd[sl], b,
+                             times=None if times is None else times[sl], reactions=False)
+        tau[sl] = out["tau"]
+    return tau
+
+
+def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=None,
+                   reactions=True, velocities=False, warm=None) -> dict:
+    """One chunk (n samples). Returns a dict of arrays, samples first:
+    tau (n, n_active) rigid-body active efforts; tau_tree (n, n_tree); q_tree/qd_tree/qdd_tree
+    (n, n_tree); f_in, n_in (n, n_mod, 3) module input wrenches in each input frame; with
+    `reactions`, joint_force/joint_moment (n, nb, 3) on each body from its parent (joint frame,
+    cut forces included) and the loop quantities of engine.loops; `motion` the tree motion."""
+    n = q.shape[0]
+    qa, qda, qdda = q.T, qd.T, qdd.T
+    closure = loops.solve_all(model, qa, qda, qdda, times=times, warm=warm) if model.has_loops else None
+    if closure is None:
+        qt, qdt, qddt = qa, qda, qdda
+    else:
+        qt = np.concatenate([qa, closure.q_p])
+        qdt = np.concatenate([qda, closure.qd_p])
+        qddt = np.concatenate([qdda, closure.qdd_p])
+    w0, wd0, a0, v0 = base_frame_motion(model, base, n, velocities=velocities)
+    motion = forward(model, qt, qdt, qddt, w0, wd0, a0, v0, every_body=reactions or velocities)
+    loads = backward(model, motion, n)
+    tau_tree = loads.tau
+    out = {"q_tree": qt.T, "qd_tree": qdt.T, "qdd_tree": qddt.T, "motion": motion,
+           "f_in": loads.f_in.transpose(2, 0, 1), "n_in": loads.n_in.transpose(2, 0, 1),
+           "tau_tree": tau_tree.T}
+    if closure is None:
+        out["tau"] = tau_tree.T
+        if reactions:
+            out.update(loops.joint_reactions(model, loads, motion, None))
+        return out
+    tau_a = tau_tree[: model.n_active].copy()
+    for proj in closure.modules:
+        tau_a[list(proj.active_local)] += np.einsum("pan,pn->an", proj.G, tau_tree[list(proj.passive)])
+    out["tau"] = tau_a.T
+    out["closure"] = closure
+    if reactions:
+        out.update(loops.joint_reactions(model, loads, motion, closure))
+    return out

@@ -1,0 +1,203 @@
+"""The modular recursive Newton–Euler passes over the open tree, batched over samples.
+
+Forward (seed eq. 9–14, 18–23): angular velocity, angular acceleration and classical linear
+acceleration of every body frame from the base outward, then each body's inertial force and
+moment. Inverse (eq. 15–17, 24): forces and moments back to the base and the joint efforts.
+Everything is in body (joint) frame coordinates, batched as (3, n) per body.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import FIXED, PRISMATIC, REVOLUTE, Model
+from .vec3 import cross, neg_skew, rotz, rotz_t
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """Per-body constants derived once from a model."""
+
+    R0: np.ndarray       # (nb, 3, 3)
+    R0T: np.ndarray      # (nb, 3, 3)
+    SP: np.ndarray       # (nb, 3, 3): SP[b] @ w == w × position[b]
+    SC: np.ndarray       # (nb, 3, 3): SC[b] @ w == w × com[b]
+    R0d: np.ndarray      # (nb, 3): prismatic direction in the parent frame
+    input_RT: tuple      # per module: I rotation transposed
+    input_SP: tuple      # per module: SP of the input frame position
+    root_module: dict    # root body -> module index
+
+
+def plan(model: Model) -> _Plan:
+    cached = model.__dict__.get("_plan")
+    if cached is not None:
+        return cached
+    root_module = {}
+    for m, info in enumerate(model.modules):
+        for b in info.root_bodies:
+            root_module[b] = m
+    p = _Plan(
+        R0=model.rotation, R0T=np.ascontiguousarray(model.rotation.transpose(0, 2, 1)),
+        SP=np.array([neg_skew(x) for x in model.position]).reshape(-1, 3, 3),
+        SC=np.array([neg_skew(x) for x in model.com]).reshape(-1, 3, 3),
+        R0d=np.einsum("bij,bj->bi", model.rotation, model.axis),
+        input_RT=tuple(np.ascontiguousarray(i.input_rotation.T) for i in model.modules),
+        input_SP=tuple(neg_skew(i.input_position) for i in model.modules),
+        root_module=root_module)
+    object.__setattr__(model, "_plan", p)
+    return p
+
+
+@dataclass
+class TreeMotion:
+    """Per-body motion from the forward pass, lists indexed by body (None where not computed).
+    w, wd, a: angular velocity, angular acceleration, classical acceleration of the frame origin
+    (gravity included as a base acceleration), each (3, n) in the body frame. v: velocity of the
+    origin (3, n) when asked for. cs: (cos, sin) of revolute angles; r: prismatic joint origins
+    (3, n) in the parent frame."""
+
+    w: list
+    wd: list
+    a: list
+    v: list
+    cs: list
+    r: list
+
+
+def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False) -> TreeMotion:
+    """Forward pass. q, qd, qdd: (n_tree, n) tree coordinates. w0, wd0, a0, v0: base-frame
+    motion (3, n) in the base frame (a0 classical, minus gravity); v0 None skips velocities.
+    every_body=False skips bodies whose motion cannot affect efforts (massless leaves)."""
+    pl = plan(model)
+    nb = model.n_bodies
+    W, WD, A, V, CS, RR = ([None] * nb for _ in range(6))
+    want_v = v0 is not None
+    for b in range(nb):
+        if not (every_body or model.needs_motion[b]):
+            continue
+        p = model.parent[b]
+        if p < 0:
+            wp, wdp, ap, vp = w0, wd0, a0, v0
+        else:
+            wp, wdp, ap, vp = W[p], WD[p], A[p], V[p]
+        kind = model.kind[b]
+        R0T = pl.R0T[b]
+        if kind == PRISMATIC:
+            i = model.coord[b]
+            s = q[i] + model.offset[b]
+            r = model.position[b][:, None] + pl.R0d[b][:, None] * s
+            RR[b] = r
+            u = cross(wp, r)
+            acc = ap + cross(wdp, r) + cross(wp, u)
+        else:
+            u = pl.SP[b] @ wp
+            acc = ap + pl.SP[b] @ wdp + cross(wp, u)
+        wl = R0T @ wp
+        wdl = R0T @ wdp
+        al = R0T @ acc
+        if want_v:
+            vl = R0T @ (vp + u)
+        if kind == REVOLUTE:
+            i = model.coord[b]
+            ang = q[i] + model.offset[b]
+            c, s = np.cos(ang), np.sin(ang)
+            CS[b] = (c, s)
+            wl = rotz_t(c, s, wl)
+            wdl = rotz_t(c, s, wdl)
+            al = rotz_t(c, s, al)
+            rate = qd[i]
+            wdl[0] += wl[1] * rate
+            wdl[1] -= wl[0] * rate
+            wdl[2] += qdd[i]
+            wl[2] += rate
+            if want_v:
+                vl = rotz_t(c, s, vl)
+        elif kind == PRISMATIC:
+            i = model.coord[b]
+            d = model.axis[b][:, None]
+            rate, acc_s = qd[i], qdd[i]
+            al += 2.0 * cross(wl, d * rate) + d * acc_s
+            if want_v:
+                vl += d * rate
+        W[b], WD[b], A[b] = wl, wdl, al
+        if want_v:
+            V[b] = vl
+    return TreeMotion(W, WD, A, V, CS, RR)
+
+
+@dataclass
+class TreeLoads:
+    """Inverse-pass output. tau: (n_tree, n) joint efforts [N m or N]. f, n: per body the force
+    and moment (3, n) exerted on the body by its parent at the joint origin, joint frame (None
+    for bodies skipped). f_in, n_in: (n_mod, 3, n) the wrench each module receives at its input
+    frame I from what it is mounted on, in frame I (moment about I's origin)."""
+
+    tau: np.ndarray
+    f: list
+    n: list
+    f_in: np.ndarray
+    n_in: np.ndarray
+
+
+def inertial_wrench(model: Model, b: int, w, wd, a):
+    """Inertial force F = m a_c and moment about the body origin N + c × F (3, n), body frame."""
+    pl = plan(model)
+    m = model.mass[b]
+    I = model.inertia[b]
+    ac = a + pl.SC[b] @ wd + cross(w, pl.SC[b] @ w)
+    F = m * ac
+    N = I @ wd + cross(w, I @ w) - pl.SC[b] @ F
+    return F, N
+
+
+def backward(model: Model, motion: TreeMotion, n: int) -> TreeLoads:
+    """Inverse pass from the tips back to the base (seed eq. 15–17, 24)."""
+    pl = plan(model)
+    nb = model.n_bodies
+    f_acc, n_acc = [None] * nb, [None] * nb
+    for b in range(nb):
+        if motion.w[b] is not None and (model.mass[b] > 0 or np.any(model.inertia[b])):
+            f_acc[b], n_acc[b] = inertial_wrench(model, b, motion.w[b], motion.wd[b], motion.a[b])
+    tb = model.tool_body
+    fe, ne = model.tool_force, model.tool_moment
+    if np.any(fe) or np.any(ne):
+        fr = model.tool_rotation @ fe
+        nr = model.tool_rotation @ ne + np.cross(model.tool_position, fr)
+        f_acc[tb] = (f_acc[tb] if f_acc[tb] is not None else np.zeros((3, n))) - fr[:, None]
+        n_acc[tb] = (n_acc[tb] if n_acc[tb] is not None else np.zeros((3, n))) - nr[:, None]
+    tau = np.zeros((model.n_tree, n))
+    n_mod = len(model.modules)
+    f_in = np.zeros((n_mod, 3, n))
+    n_in = np.zeros((n_mod, 3, n))
+    for b in range(nb - 1, -1, -1):
+        fb, nbm = f_acc[b], n_acc[b]
+        if fb is None:
+            continue
+        kind = model.kind[b]
+        i = model.coord[b]
+        if kind == REVOLUTE:
+            tau[i] = nbm[2]
+            c, s = motion.cs[b]
+            fp = model.rotation[b] @ rotz(c, s, fb)
+            npar = model.rotation[b] @ rotz(c, s, nbm) - pl.SP[b] @ fp
+        elif kind == PRISMATIC:
+            tau[i] = model.axis[b] @ fb
+            fp = model.rotation[b] @ fb
+            npar = model.rotation[b] @ nbm + cross(motion.r[b], fp)
+        else:
+            fp = model.rotation[b] @ fb
+            npar = model.rotation[b] @ nbm - pl.SP[b] @ fp
+        p = model.parent[b]
+        m = pl.root_module.get(b)
+        if m is not None:
+            # into the module's input frame: f_I = Rᵀ f, n_I = Rᵀ (n - p_I × f)
+            f_in[m] += pl.input_RT[m] @ fp
+            n_in[m] += pl.input_RT[m] @ (npar + pl.input_SP[m] @ fp)
+        if p >= 0:
+            if f_acc[p] is None:
+                f_acc[p], n_acc[p] = fp, npar
+            else:
+                f_acc[p] = f_acc[p] + fp
+                n_acc[p] = n_acc[p] + npar
+    return TreeLoads(tau, f_acc, n_acc, f_in, n_in)

@@ -1,0 +1,37 @@
+"""Component-wise 3-vector arithmetic on batches laid out (3, n): row k holds component k of
+n samples. Constant 3×3 matrices apply with `M @ v`; per-sample rotations about z apply from
+cosines and sines (n,). These few kernels are the engine's inner loop."""
+import numpy as np
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for (3, n) batches."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+    return out
+
+
+def rotz_t(c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rz(q)ᵀ v: coordinates in the rotated frame of a vector given in the unrotated one."""
+    out = np.empty_like(v)
+    out[0] = c * v[0] + s * v[1]
+    out[1] = c * v[1] - s * v[0]
+    out[2] = v[2]
+    return out
+
+
+def rotz(c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rz(q) v."""
+    out = np.empty_like(v)
+    out[0] = c * v[0] - s * v[1]
+    out[1] = s * v[0] + c * v[1]
+    out[2] = v[2]
+    return out
+
+
+def neg_skew(p) -> np.ndarray:
+    """The constant matrix S with S @ w == w × p, for a fixed vector p (3,)."""
+    x, y, z = (float(e) for e in p)
+    return np.array([[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]])
