@@ -1,9 +1,8 @@
-"""Joint-space trajectories: a validated container and vectorised generators.
+"""Joint-space trajectories: a validated container and vectorised generators (no loop over samples).
 
-Units: angles rad (lengths m for prismatic joints), time s. A trajectory holds N samples of the
-n active joints: t (N,), q/qd/qdd (N, n). Generators evaluate all samples as arrays (no Python
-loop over samples). Every bad input raises TrajectoryError naming the argument and, where it
-applies, the joint (1-based) and the sample (0-based index and time).
+Units: angles rad (lengths m for prismatic joints), time s; t (N,), q/qd/qdd (N, n_joints).
+Every bad input raises TrajectoryError naming the argument and, where it applies, the joint
+(1-based) and the sample (0-based index and time).
 """
 from __future__ import annotations
 
@@ -22,7 +21,6 @@ _MAX_SAMPLES = 10**8   # refuse rate * duration beyond this (memory)
 
 
 def _floats(name, x) -> np.ndarray:
-    """A fresh C-contiguous float64 copy of x."""
     if np.iscomplexobj(x):
         raise TrajectoryError(f"{name} must be real, got complex values")
     try:
@@ -50,14 +48,13 @@ def _vector(name, x, n=None, *, scalar_ok=False, bound=None, per="joint") -> np.
         want = f"({n},)" if n is not None else ("(N,)" if per == "sample" else "(n,) with n >= 1")
         raise TrajectoryError(f"{name} must be {'a scalar or ' if scalar_ok else ''}"
                               f"shaped {want}, got shape {a.shape}")
-    checks = [(~np.isfinite(a), "finite")]
-    if bound is not None:
-        checks.append((a <= 0 if bound == "> 0" else a < 0, bound))
-    for bad, what in checks:
-        if bad.any():
-            k = int(np.argmax(bad))
-            where = f"joint {k + 1}" if per == "joint" else f"sample {k}"
-            raise TrajectoryError(f"{name} must be {what}, but is {a[k]:.6g} at {where}")
+    bad, what = ~np.isfinite(a), "finite"
+    if bound is not None and not bad.any():
+        bad, what = (a <= 0 if bound == "> 0" else a < 0), bound
+    if bad.any():
+        k = int(np.argmax(bad))
+        where = f"joint {k + 1}" if per == "joint" else f"sample {k}"
+        raise TrajectoryError(f"{name} must be {what}, but is {a[k]:.6g} at {where}")
     return a
 
 
@@ -89,7 +86,7 @@ def _matrix(name, x, *, n_rows=None, n_cols=None, rows="sample", t=None) -> np.n
     return a
 
 
-@dataclass(frozen=True, eq=False, repr=False)
+@dataclass(frozen=True, eq=False)
 class Trajectory:
     """Active-joint motion sampled at N times.
 
@@ -107,10 +104,8 @@ class Trajectory:
             raise TrajectoryError(f"name must be a str, got {type(self.name).__name__}")
         t = _times("t", self.t)
         q = _matrix("q", self.q, n_rows=t.size, t=t)
-        arrays = {"t": t, "q": q}
-        for key in ("qd", "qdd"):
-            arrays[key] = _matrix(key, getattr(self, key), n_rows=t.size, n_cols=q.shape[1], t=t)
-        for key, arr in arrays.items():
+        qd, qdd = (_matrix(k, getattr(self, k), n_rows=t.size, n_cols=q.shape[1], t=t) for k in ("qd", "qdd"))
+        for key, arr in zip(("t", "q", "qd", "qdd"), (t, q, qd, qdd)):
             arr.flags.writeable = False
             object.__setattr__(self, key, arr)
 
@@ -138,10 +133,6 @@ class Trajectory:
         s = np.s_[idx.start:idx.stop]
         return Trajectory(self.t[s], self.q[s], self.qd[s], self.qdd[s], self.name)
 
-    def __repr__(self) -> str:
-        return (f"Trajectory(name={self.name!r}, n_samples={self.n_samples}, "
-                f"n_joints={self.n_joints}, t=[{self.t[0]:.6g}, {self.t[-1]:.6g}] s)")
-
 
 def sample_times(duration, *, rate=None, n_samples=None) -> np.ndarray:
     """(N,) uniform times [s] from 0 to duration inclusive.
@@ -156,7 +147,7 @@ def sample_times(duration, *, rate=None, n_samples=None) -> np.ndarray:
     if rate is not None:
         x = duration * _scalar("rate", rate)
         if not x < _MAX_SAMPLES:
-            raise TrajectoryError(f"rate {rate} Hz over duration {duration:.6g} s gives over {_MAX_SAMPLES} samples")
+            raise TrajectoryError(f"rate {rate} Hz for {duration:.6g} s gives over {_MAX_SAMPLES} samples")
         return np.linspace(0.0, duration, int(np.ceil(x - _SLACK * x)) + 1)
     if isinstance(n_samples, bool) or not isinstance(n_samples, (int, np.integer)):
         raise TrajectoryError(f"n_samples must be an integer, got {n_samples!r}")
@@ -261,9 +252,10 @@ def from_samples(t, q, qd=None, qdd=None, *, name="") -> Trajectory:
 def _labels(name, x, n) -> list | None:
     if x is None:
         return None
-    if isinstance(x, str) or len(x) != n or not all(isinstance(s, str) for s in x):
+    labels = list(x) if not isinstance(x, str) and np.iterable(x) else None
+    if labels is None or len(labels) != n or not all(isinstance(s, str) for s in labels):
         raise TrajectoryError(f"{name} must be a sequence of {n} strings, got {x!r}")
-    return list(x)
+    return labels
 
 
 def check_limits(traj, *, lower=None, upper=None, v_max=None, a_max=None, joint_names=None,
@@ -280,32 +272,28 @@ def check_limits(traj, *, lower=None, upper=None, v_max=None, a_max=None, joint_
     n = traj.n_joints
     names = _labels("joint_names", joint_names, n)
     units = _labels("joint_units", joint_units, n) or ["rad"] * n
-    checks = []    # (values (N, n), limit (n,), violated (N, n), message template)
-    if lower is not None:
-        lo = _vector("lower", lower, n)
-        checks.append((traj.q, lo, traj.q < lo - _SLACK * np.maximum(np.abs(lo), 1.0),
-                       "position {v} {u} is below the lower limit {lim} {u}"))
-    if upper is not None:
-        up = _vector("upper", upper, n)
-        if lower is not None and (lo > up).any():
+    specs = (("lower", lower, traj.q, "position {v} {u} is below the lower limit {lim} {u}"),
+             ("upper", upper, traj.q, "position {v} {u} exceeds the upper limit {lim} {u}"),
+             ("v_max", v_max, traj.qd, "velocity {v} {u}/s exceeds the limit {pm}{lim} {u}/s"),
+             ("a_max", a_max, traj.qdd, "acceleration {v} {u}/s^2 exceeds the limit {pm}{lim} {u}/s^2"))
+    checks = {}    # key -> (values (N, n), limit (n,), violated (N, n), message template)
+    for key, lim, vals, msg in specs:
+        if lim is not None:
+            lim = _vector(key, lim, n, bound="> 0" if key in ("v_max", "a_max") else None)
+            slack = _SLACK * np.maximum(np.abs(lim), 1.0)
+            x = vals if key in ("lower", "upper") else np.abs(vals)
+            checks[key] = (vals, lim, x < lim - slack if key == "lower" else x > lim + slack, msg)
+    if "lower" in checks and "upper" in checks:
+        lo, up = checks["lower"][1], checks["upper"][1]
+        if (lo > up).any():
             k = int(np.argmax(lo > up))
             raise TrajectoryError(f"lower limit {lo[k]:.6g} exceeds upper limit {up[k]:.6g} at joint {k + 1}")
-        checks.append((traj.q, up, traj.q > up + _SLACK * np.maximum(np.abs(up), 1.0),
-                       "position {v} {u} exceeds the upper limit {lim} {u}"))
-    for key, lim, vals, per in (("v_max", v_max, traj.qd, "/s"), ("a_max", a_max, traj.qdd, "/s^2")):
-        if lim is not None:
-            lim = _vector(key, lim, n, bound="> 0")
-            kind = "velocity" if key == "v_max" else "acceleration"
-            checks.append((vals, lim, np.abs(vals) > lim + _SLACK * np.maximum(lim, 1.0),
-                           kind + " {v} {u}" + per + " exceeds the limit {pm}{lim} {u}" + per))
-    if not checks:
+    checks = list(checks.values())
+    # (first violating sample, check index): the earliest sample wins; ties go to the check order
+    hits = [(int(np.argmax(c[2].any(axis=1))), k) for k, c in enumerate(checks) if c[2].any()]
+    if not hits:
         return
-    rows = np.array([bad.any(axis=1) for _, _, bad, _ in checks])          # (n_checks, N)
-    first = np.where(rows.any(axis=1), rows.argmax(axis=1), traj.n_samples)
-    c = int(np.argmin(first))       # earliest sample; ties go to position, velocity, acceleration
-    i = int(first[c])
-    if i == traj.n_samples:
-        return
+    i, c = min(hits)
     vals, lim, bad, template = checks[c]
     j = int(np.argmax(bad[i]))
     who = f"joint '{names[j]}'" if names else f"joint {j + 1}"
