@@ -38,15 +38,17 @@ def check_motion(model: Model, q, qd, qdd):
     return out
 
 
-def base_frame_motion(model: Model, base: BaseMotion | None, n: int, *, velocities=False):
+def base_frame_motion(model: Model, base: BaseMotion | None, n: int, *, velocities=False,
+                      gravity=True):
     """Base-frame ω, ω̇, a − g (and v) as (3, n) arrays in the first module's input frame."""
     RT = model.base_rotation.T
+    g = model.gravity if gravity else np.zeros(3)
     if base is None or base.is_still:
         zero = np.zeros((3, n))
-        a0 = np.repeat((RT @ -model.gravity)[:, None], n, axis=1)
+        a0 = np.repeat((RT @ -g)[:, None], n, axis=1)
         return zero, zero, a0, (zero if velocities else None)
     w, wd, acc, vel = base.sampled(n)
-    a0 = RT @ (acc - model.gravity).T
+    a0 = RT @ (acc - g).T
     v0 = RT @ vel.T if velocities else None
     return RT @ w.T, RT @ wd.T, a0, v0
 
@@ -62,24 +64,30 @@ def actuator_efforts(model: Model, tau_rigid, qd, qdd):
 
 
 def inverse_dynamics(model: Model, q, qd, qdd, base: BaseMotion | None = None, *,
-                     chunk: int = DEFAULT_CHUNK, times=None) -> np.ndarray:
+                     chunk: int = DEFAULT_CHUNK, times=None, gravity=True,
+                     external=True) -> np.ndarray:
     """Rigid-body active-joint efforts (N, n_active) [N m / N] for the motion q, qd, qdd
-    (N, n_active). `times` (N,) [s] only names samples in error messages."""
+    (N, n_active). `times` (N,) [s] only names samples in error messages. gravity=False and
+    external=False leave out gravity and the constant tool wrench."""
     q, qd, qdd = check_motion(model, q, qd, qdd)
     n_total = q.shape[0]
     tau = np.empty((n_total, model.n_active))
+    warm = None
     for start in range(0, n_total, chunk):
         stop = min(start + chunk, n_total)
         sl = slice(start, stop)
         b = base.slice(start, stop, n_total) if base is not None else None
         out = evaluate_chunk(model, q[sl], qd[sl], qdd[sl], b,
-                             times=None if times is None else times[sl], reactions=False)
+                             times=None if times is None else times[sl], reactions=False,
+                             gravity=gravity, external=external, warm=warm)
         tau[sl] = out["tau"]
+        warm = out["closure"].last if "closure" in out else None
     return tau
 
 
 def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=None,
-                   reactions=True, velocities=False, warm=None) -> dict:
+                   reactions=True, velocities=False, warm=None, gravity=True,
+                   external=True) -> dict:
     """One chunk (n samples). Returns a dict of arrays, samples first:
     tau (n, n_active) rigid-body active efforts; tau_tree (n, n_tree); q_tree/qd_tree/qdd_tree
     (n, n_tree); f_in, n_in (n, n_mod, 3) module input wrenches in each input frame; with
@@ -94,9 +102,9 @@ def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=N
         qt = np.concatenate([qa, closure.q_p])
         qdt = np.concatenate([qda, closure.qd_p])
         qddt = np.concatenate([qdda, closure.qdd_p])
-    w0, wd0, a0, v0 = base_frame_motion(model, base, n, velocities=velocities)
+    w0, wd0, a0, v0 = base_frame_motion(model, base, n, velocities=velocities, gravity=gravity)
     motion = forward(model, qt, qdt, qddt, w0, wd0, a0, v0, every_body=reactions or velocities)
-    loads = backward(model, motion, n)
+    loads = backward(model, motion, n, external=external)
     tau_tree = loads.tau
     out = {"q_tree": qt.T, "qd_tree": qdt.T, "qdd_tree": qddt.T, "motion": motion,
            "f_in": loads.f_in.transpose(2, 0, 1), "n_in": loads.n_in.transpose(2, 0, 1),
@@ -108,7 +116,7 @@ def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=N
         return out
     tau_a = tau_tree[: model.n_active].copy()
     for proj in closure.modules:
-        tau_a[list(proj.active_local)] += np.einsum("pan,pn->an", proj.G, tau_tree[list(proj.passive)])
+        tau_a[list(proj.active)] += np.einsum("pan,pn->an", proj.G, tau_tree[list(proj.passive)])
     out["tau"] = tau_a.T
     out["closure"] = closure
     if reactions:

@@ -42,7 +42,8 @@ def _scalar(name, x, *, positive=True) -> float:
 def _vector(name, x, n=None, *, scalar_ok=False, bound=None, per="joint") -> np.ndarray:
     """(n,) array, finite; bound '> 0' or '>= 0' checked per element. per: 'joint' or 'sample'."""
     a = _floats(name, x)
-    if scalar_ok and a.ndim == 0 and n is not None:
+    scalar = scalar_ok and a.ndim == 0 and n is not None
+    if scalar:
         a = np.full(n, _scalar(name, a, positive=False))
     if a.ndim != 1 or a.size == 0 or (n is not None and a.size != n):
         want = f"({n},)" if n is not None else ("(N,)" if per == "sample" else "(n,) with n >= 1")
@@ -53,7 +54,7 @@ def _vector(name, x, n=None, *, scalar_ok=False, bound=None, per="joint") -> np.
         bad, what = (a <= 0 if bound == "> 0" else a < 0), bound
     if bad.any():
         k = int(np.argmax(bad))
-        where = f"joint {k + 1}" if per == "joint" else f"sample {k}"
+        where = "every joint" if scalar else f"joint {k + 1}" if per == "joint" else f"sample {k}"
         raise TrajectoryError(f"{name} must be {what}, but is {a[k]:.6g} at {where}")
     return a
 
@@ -62,7 +63,7 @@ def _times(name, x, *, min_len=1) -> np.ndarray:
     """(N,) finite, strictly increasing times [s]."""
     a = _vector(name, x, per="sample")
     if a.size < min_len:
-        raise TrajectoryError(f"{name} needs at least {min_len} samples, got {a.size}")
+        raise TrajectoryError(f"{name} needs at least {min_len} entries, got {a.size}")
     bad = np.diff(a) <= 0
     if bad.any():
         k = int(np.argmax(bad)) + 1

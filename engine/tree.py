@@ -151,7 +151,7 @@ def inertial_wrench(model: Model, b: int, w, wd, a):
     return F, N
 
 
-def backward(model: Model, motion: TreeMotion, n: int) -> TreeLoads:
+def backward(model: Model, motion: TreeMotion, n: int, *, external=True) -> TreeLoads:
     """Inverse pass from the tips back to the base (seed eq. 15–17, 24)."""
     pl = plan(model)
     nb = model.n_bodies
@@ -161,7 +161,7 @@ def backward(model: Model, motion: TreeMotion, n: int) -> TreeLoads:
             f_acc[b], n_acc[b] = inertial_wrench(model, b, motion.w[b], motion.wd[b], motion.a[b])
     tb = model.tool_body
     fe, ne = model.tool_force, model.tool_moment
-    if np.any(fe) or np.any(ne):
+    if external and (np.any(fe) or np.any(ne)):
         fr = model.tool_rotation @ fe
         nr = model.tool_rotation @ ne + np.cross(model.tool_position, fr)
         f_acc[tb] = (f_acc[tb] if f_acc[tb] is not None else np.zeros((3, n))) - fr[:, None]

@@ -20,6 +20,9 @@ BUILTIN = {
     "elbow_revolute": "module_library.serial:ElbowRevolute",
     "knuckle": "module_library.serial:Knuckle",
     "wrist": "module_library.serial:Wrist",
+    "parallel_elbow": "module_library.closed:ParallelElbow",
+    "five_bar": "module_library.closed:FiveBar",
+    "seven_bar": "module_library.closed:SevenBar",
 }
 
 _types: dict | None = None

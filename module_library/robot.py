@@ -8,6 +8,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from engine.base_motion import BaseMotion
 from engine.errors import AssemblyError, ModelError
 from engine.model import Actuator, Model, Payload, Placement, assemble
 
@@ -29,7 +30,8 @@ class ModuleSpec:
 class RobotSpec:
     """What a designer edits. Angles rad, lengths m. `connections[k]` is the X-Y-Z Euler triple
     from module k's output frame to module k+1's input frame. `actuators` is None (pure rigid
-    body) or one `Actuator` per active joint."""
+    body) or one `Actuator` per active joint. `base_motion` is the base's constant motion
+    (a trajectory may carry a sampled one instead)."""
 
     modules: tuple
     connections: tuple = ()
@@ -39,6 +41,7 @@ class RobotSpec:
     payload: Payload = Payload()
     gravity: tuple = (0.0, 0.0, -9.81)
     actuators: tuple | None = None
+    base_motion: BaseMotion = BaseMotion()
 
     def __post_init__(self):
         mods = tuple(m if isinstance(m, ModuleSpec) else ModuleSpec(*m) for m in self.modules)

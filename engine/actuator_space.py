@@ -1,0 +1,44 @@
+"""Dynamics seen by the actuators: M(q) qdd + h(q, qd) = tau, closed loops included.
+
+Each column of M comes from one inverse-dynamics evaluation with a unit active acceleration,
+zero velocity and no gravity; the loop machinery turns active accelerations into passive ones
+(qdd_p = G qdd_a at zero velocity), so M is G_fullᵀ M_tree G_full without forming either.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .base_motion import BaseMotion
+from .dynamics import DEFAULT_CHUNK, check_motion, inverse_dynamics
+from .model import Model
+
+
+def mass_matrix(model: Model, q, *, chunk: int = DEFAULT_CHUNK) -> np.ndarray:
+    """Actuator-space mass matrix (N, n_a, n_a) [kg m² / kg] at active positions q (N, n_a)."""
+    q, _, _ = check_motion(model, q, q, q)
+    n, k = q.shape
+    Q = np.repeat(q, k, axis=0)                       # sample-major: (n*k, k)
+    QDD = np.tile(np.eye(k), (n, 1))
+    tau = inverse_dynamics(model, Q, np.zeros_like(Q), QDD, gravity=False, external=False,
+                           chunk=chunk * k)
+    return tau.reshape(n, k, k).transpose(0, 2, 1)    # column j from unit acceleration j
+
+
+def bias_forces(model: Model, q, qd, base: BaseMotion | None = None, *,
+                chunk: int = DEFAULT_CHUNK) -> np.ndarray:
+    """h(q, qd) (N, n_a): Coriolis, centrifugal, gravity, base-motion and tool-wrench terms."""
+    return inverse_dynamics(model, q, qd, np.zeros_like(np.asarray(q, dtype=float)), base,
+                            chunk=chunk)
+
+
+def gravity_forces(model: Model, q, *, chunk: int = DEFAULT_CHUNK) -> np.ndarray:
+    """Gravity efforts (N, n_a) at rest, without the tool wrench."""
+    z = np.zeros_like(np.asarray(q, dtype=float))
+    return inverse_dynamics(model, q, z, z, chunk=chunk, external=False)
+
+
+def forward_acceleration(model: Model, q, qd, tau, base: BaseMotion | None = None) -> np.ndarray:
+    """Active accelerations (N, n_a) under active efforts tau (N, n_a): M⁻¹ (tau − h)."""
+    M = mass_matrix(model, q)
+    h = bias_forces(model, q, qd, base)
+    return np.linalg.solve(M, (np.asarray(tau, float) - h)[:, :, None])[:, :, 0]
