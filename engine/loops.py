@@ -23,6 +23,7 @@ NEWTON_TOL = 1e-12          # closure residual [m, or rad for axis cuts], scaled
 NEWTON_MAX_ITER = 30
 COND_WARN = 1e6             # passive-Jacobian condition number that warns
 COND_FAIL = 1e10            # ... and that is treated as singular
+MARCH_STEP = 0.05           # active motion [rad or m] between continuation anchors
 _KIND = {"fixed": FIXED, "revolute": REVOLUTE, "prismatic": PRISMATIC}
 
 
@@ -278,30 +279,56 @@ def _solve_positions(st, ch, info, qa, times, warm):
     if st.assembly_guess is not None:
         guess = np.asarray(st.assembly_guess(qa), dtype=float).reshape(n, m)
         return _newton(st, ch, info, qa, guess, times)
-    # Continuation: sample 0 from the previous chunk (or zeros), then halving strides, each new
-    # sample predicted from a solved neighbour with the first-order influence coefficients.
-    qp = np.zeros((n, m))
-    start = np.zeros((1, m)) if warm is None else np.asarray(warm, float).reshape(1, m)
-    qp[:1], geo0, iters = _newton(st, ch, info, qa[:1], start, times, np.array([0]))
-    stride = 1
-    while stride < n:
-        stride *= 2
-    solved_geo = {0: geo0}
+    # Continuation: sample 0 from the previous chunk's last sample, or along a path from the
+    # module's home pose. Then anchor samples spaced by at most MARCH_STEP of active motion are
+    # solved in order, each predicted from the one before with the first-order influence
+    # coefficients; last, every other sample at once, predicted from its preceding anchor.
     k = qa.shape[1]
-    while stride > 1:
-        stride //= 2
-        new = np.arange(stride, n, 2 * stride)
-        if not len(new):
-            continue
-        src = new - stride
-        geo_src = _geometry(st, ch, np.concatenate([qa[src], qp[src]], axis=1))
-        Jp, Ja = geo_src.jac[:, :, k:], geo_src.jac[:, :, :k]
-        G = -np.linalg.solve(Jp, Ja)
-        guess = qp[src] + np.einsum("nij,nj->ni", G, qa[new] - qa[src])
-        qp[new], _, it = _newton(st, ch, info, qa[new], guess, times, new)
+    if warm is not None:
+        qp0, _, iters = _newton(st, ch, info, qa[:1], np.asarray(warm, float).reshape(1, m),
+                                times, np.array([0]))
+    else:
+        qa_home, qp_home = (np.zeros(k), np.zeros(m)) if st.home is None else st.home
+        qp0, _, iters = _from_home(st, ch, info, np.asarray(qa_home, float),
+                                   np.asarray(qp_home, float), qa[0], times)
+    travel = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qa, axis=0)).max(axis=1))])
+    marks = np.arange(0.0, travel[-1], MARCH_STEP)
+    anchors = np.unique(np.concatenate([[0], np.searchsorted(travel, marks, side="right") - 1]))
+    qp_anchor = np.empty((len(anchors), m))
+    qp_anchor[0] = qp0[0]
+    for j in range(1, len(anchors)):
+        a, b = anchors[j - 1], anchors[j]
+        guess = _predict(st, ch, qa[a:a + 1], qp_anchor[j - 1:j], qa[b:b + 1])
+        qp_anchor[j:j + 1], _, it = _newton(st, ch, info, qa[b:b + 1], guess, times, np.array([b]))
         iters = max(iters, it)
-    geo = _geometry(st, ch, np.concatenate([qa, qp], axis=1))
-    return qp, geo, iters
+    owner = np.searchsorted(anchors, np.arange(n), side="right") - 1
+    src = anchors[owner]
+    guess = _predict(st, ch, qa[src], qp_anchor[owner], qa)
+    qp, geo, it = _newton(st, ch, info, qa, guess, times)
+    return qp, geo, max(iters, it)
+
+
+def _predict(st, ch, qa_from, qp_from, qa_to):
+    """First-order prediction of passive positions (n, m) at qa_to from a solved pose."""
+    k = qa_from.shape[1]
+    geo = _geometry(st, ch, np.concatenate([qa_from, qp_from], axis=1))
+    G = -np.linalg.solve(geo.jac[:, :, k:], geo.jac[:, :, :k])
+    return qp_from + np.einsum("nij,nj->ni", G, qa_to - qa_from)
+
+
+def _from_home(st, ch, info, qa_home, qp_home, qa0, times, max_step=0.05):
+    """Passive positions at active positions qa0 (k,), followed from the home pose in steps of
+    at most `max_step` (rad or m) of the actives, so that Newton stays on the home branch."""
+    steps = max(1, int(np.ceil(np.abs(qa0 - qa_home).max() / max_step)))
+    qa_prev, qp_prev = qa_home[None], qp_home[None]
+    iters = 0
+    for s in range(1, steps + 1):
+        qa_s = (qa_home + (qa0 - qa_home) * s / steps)[None]
+        guess = _predict(st, ch, qa_prev, qp_prev, qa_s)
+        qp_prev, geo, it = _newton(st, ch, info, qa_s, guess, times, np.array([0]))
+        qa_prev = qa_s
+        iters = max(iters, it)
+    return qp_prev, geo, iters
 
 
 def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=None) -> ModuleClosure:

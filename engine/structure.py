@@ -174,7 +174,9 @@ class ModuleStructure:
     """What one module instance is made of.
 
     `assembly_guess(q_active (N, n_a)) -> (N, n_p)`: passive positions near the documented
-    assembly mode, used to start the loop-closure Newton iteration (None: start from zeros).
+    assembly mode, used to start the loop-closure Newton iteration for every sample at once.
+    `home`: (q_active (n_a,), q_passive (n_p,)), one assembled pose in the documented assembly
+    mode; modules without an assembly guess are solved by continuation from it.
     """
 
     name: str
@@ -183,6 +185,7 @@ class ModuleStructure:
     output: Frame
     cuts: tuple = ()
     assembly_guess: Callable | None = None
+    home: tuple | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "bodies", tuple(self.bodies))

@@ -23,6 +23,7 @@ BUILTIN = {
     "parallel_elbow": "module_library.closed:ParallelElbow",
     "five_bar": "module_library.closed:FiveBar",
     "seven_bar": "module_library.closed:SevenBar",
+    "spherical_parallel": "module_library.spherical:SphericalParallel",
 }
 
 _types: dict | None = None
