@@ -1,0 +1,1 @@
+"""The main window's panels, one idea per module."""

@@ -1,0 +1,66 @@
+"""Robots and motions shared by the engine tests: one robot per library module (the module in
+a small chain), random smooth trajectories, consistent random base motion and payloads."""
+import numpy as np
+
+from engine.base_motion import BaseMotion
+from engine.model import PRISMATIC, Payload
+from module_library import RobotSpec
+from module_library.catalog import t3_776
+
+CHAINS = {"constant_link": "2 0 3", "prismatic": "1 3", "base_revolute": "2 3",
+          "elbow_revolute": "3 3", "knuckle": "2 4", "wrist": "2 5",
+          "parallel_elbow": "2 6 5", "five_bar": "2 7", "seven_bar": "2 8 5",
+          "spherical_parallel": "2 9"}
+
+
+def robot(name: str) -> RobotSpec:
+    return t3_776() if name == "t3_776" else RobotSpec.from_sequence(CHAINS[name])
+
+
+ALL = [*CHAINS, "t3_776"]
+
+
+def smooth_motion(model, t, rng, amplitude=0.3):
+    """Sums of two sines per active joint about a safe centre: q, qd, qdd (N, n_a)."""
+    k = model.n_active
+    centre = np.zeros(k)
+    for j, b in enumerate(model.coord_body[:k]):
+        if model.kind[b] == PRISMATIC:
+            lo, hi = model.coord_lower[j], model.coord_upper[j]
+            centre[j] = 0.5 * (lo + hi) if np.isfinite(lo + hi) else 0.0
+    A = rng.uniform(0.3, 1.0, (2, k)) * amplitude / 2
+    A[:, [model.kind[b] == PRISMATIC for b in model.coord_body[:k]]] *= 0.3
+    w = rng.uniform(2.0, 7.0, (2, k))
+    ph = rng.uniform(0, 2 * np.pi, (2, k))
+    T = t[:, None]
+    q = centre + sum(A[i] * np.sin(w[i] * T + ph[i]) for i in range(2))
+    qd = sum(A[i] * w[i] * np.cos(w[i] * T + ph[i]) for i in range(2))
+    qdd = sum(-A[i] * w[i] ** 2 * np.sin(w[i] * T + ph[i]) for i in range(2))
+    return q, qd, qdd
+
+
+def base_motion(t, rng, *, vertical_spin_only=True):
+    """Consistent base motion in base-frame coordinates: v(t), ω(t) analytic, ω̇ = dω/dt and the
+    classical acceleration a = dv/dt + ω × v. With gravity on, spin about z only (so that
+    gravity stays fixed in the base frame)."""
+    T = t[:, None]
+    w_amp = rng.uniform(-0.6, 0.6, 3)
+    if vertical_spin_only:
+        w_amp[:2] = 0.0
+    w_f = rng.uniform(0.5, 2.0, 3)
+    v_amp = rng.uniform(-0.5, 0.5, 3)
+    v_f = rng.uniform(0.5, 2.0, 3)
+    omega = w_amp * np.sin(w_f * T)
+    omega_dot = w_amp * w_f * np.cos(w_f * T)
+    v = v_amp * np.sin(v_f * T)
+    vdot = v_amp * v_f * np.cos(v_f * T)
+    accel = vdot + np.cross(omega, v)
+    return BaseMotion(omega=omega, omega_dot=omega_dot, accel=accel, velocity=v)
+
+
+def payload(rng, *, wrench=True):
+    A = rng.normal(size=(3, 3)) * 0.02
+    return Payload(mass=rng.uniform(0.5, 3.0), com=tuple(rng.uniform(-0.05, 0.05, 3)),
+                   inertia=tuple(map(tuple, A @ A.T + 1e-4 * np.eye(3))),
+                   force=tuple(rng.normal(size=3) * 5 if wrench else np.zeros(3)),
+                   moment=tuple(rng.normal(size=3) if wrench else np.zeros(3)))

@@ -1,0 +1,122 @@
+"""Every library module (in a small chain) and the T3-776, along random smooth trajectories
+with random base motion and payload: power balance, linearity in the accelerations, the static
+Jacobian relation, the velocity Jacobian, and the batched tree passes against the oracle."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from engine.actuator_space import bias_forces, mass_matrix
+from engine.base_motion import BaseMotion
+from engine.dynamics import base_frame_motion, evaluate_chunk, inverse_dynamics
+from engine.evaluate import evaluate
+
+from .oracle import rnea_one
+from .robots import ALL, base_motion, payload, robot, smooth_motion
+
+DT = 1e-3
+T = np.arange(0.0, 1.0 + DT / 2, DT)
+
+
+@pytest.mark.parametrize("gravity_on", [True, False], ids=["gravity", "no-gravity"])
+@pytest.mark.parametrize("name", ALL)
+def test_power_balance(name, gravity_on):
+    """d(KE)/dt = Σ effort·qd + base power + tool-wrench power + gravity power, by central
+    differences at 1 ms; tolerance 2e-5 of the largest power term (the O(dt²) error is ~1e-6)."""
+    rng = np.random.default_rng(abs(hash((name, gravity_on))) % 2**32)
+    spec = replace(robot(name), payload=payload(rng),
+                   gravity=(0, 0, -9.81) if gravity_on else (0, 0, 0))
+    model = spec.build()
+    q, qd, qdd = smooth_motion(model, T, rng)
+    base = base_motion(T, rng, vertical_spin_only=gravity_on)
+    res = evaluate(model, T, q, qd, qdd, base)
+    ke = res["kinetic_energy"]
+    dke = (ke[2:] - ke[:-2]) / (2 * DT)
+    terms = [np.sum(res["effort"] * qd, axis=1), res["base_power"], res["tool_power"],
+             res["gravity_power"]]
+    power = sum(terms)[1:-1]
+    scale = max(np.abs(x).max() for x in terms)
+    assert np.abs(dke - power).max() <= 2e-5 * scale
+    if gravity_on:  # potential energy with a still base: d(PE)/dt = -gravity power
+        res0 = evaluate(model, T, q, qd, qdd)
+        pe = res0["potential_energy"]
+        dpe = (pe[2:] - pe[:-2]) / (2 * DT)
+        assert np.abs(dpe + res0["gravity_power"][1:-1]).max() <= 2e-5 * max(1.0, np.abs(dpe).max())
+    assert res["closure_residual"].max() <= 1e-10
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_linear_in_accelerations(name):
+    """effort(q, qd, qdd) = M(q) qdd + h(q, qd), M from unit accelerations; 1e-9 relative."""
+    rng = np.random.default_rng(1)
+    model = replace(robot(name), payload=payload(rng)).build()
+    t = np.linspace(0, 1, 40)
+    q, qd, _ = smooth_motion(model, t, rng)
+    qdd = rng.normal(size=q.shape) * 3
+    base = base_motion(t, rng)
+    tau = inverse_dynamics(model, q, qd, qdd, base)
+    M = mass_matrix(model, q)
+    h = bias_forces(model, q, qd, base)
+    pred = np.einsum("nij,nj->ni", M, qdd) + h
+    assert np.abs(tau - pred).max() <= 1e-9 * np.abs(tau).max()
+    assert np.abs(M - M.transpose(0, 2, 1)).max() <= 1e-9 * np.abs(M).max()
+    assert np.all(np.linalg.eigvalsh(M)[:, 0] > 0)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_static_wrench_through_jacobian(name):
+    """Without gravity and motion, holding a tool wrench w (applied to the tool, world frame)
+    takes effort = -Jᵀ w; 1e-9 relative."""
+    rng = np.random.default_rng(2)
+    base_spec = replace(robot(name), gravity=(0, 0, 0))
+    t = np.linspace(0, 1, 6)
+    q, _, _ = smooth_motion(base_spec.build(), t, rng)
+    zero = np.zeros_like(q)
+    res = evaluate(base_spec.build(), t, q, zero, zero, jacobian=True)
+    for k in range(len(t)):
+        f, n = rng.normal(size=3) * 10, rng.normal(size=3)
+        R = res["tool_rotation"][k]
+        model = replace(base_spec, payload=replace(base_spec.payload, force=tuple(R.T @ f),
+                                                   moment=tuple(R.T @ n))).build()
+        tau = inverse_dynamics(model, q[k:k + 1], zero[:1], zero[:1])[0]
+        expected = -res["jacobian"][k].T @ np.concatenate([f, n])
+        assert np.abs(tau - expected).max() <= 1e-9 * max(1.0, np.abs(expected).max())
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_velocity_jacobian(name):
+    """Tool point velocity = J qd, against central differences of the tool position (1 ms)."""
+    rng = np.random.default_rng(3)
+    model = robot(name).build()
+    q, qd, qdd = smooth_motion(model, T[:200], rng)
+    res = evaluate(model, T[:200], q, qd, qdd, jacobian=True)
+    p = res["tool_position"]
+    v_fd = (p[2:] - p[:-2]) / (2 * DT)
+    v_j = np.einsum("nij,nj->ni", res["jacobian"][:, :3], qd)[1:-1]
+    assert np.abs(v_fd - v_j).max() <= 1e-5 * max(1.0, np.abs(v_j).max())
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_batched_tree_against_oracle(name):
+    """The batched tree passes against the loop-over-samples oracle, all tree coordinates
+    (passive ones included, with the loop solution as their motion); 1e-12 relative."""
+    rng = np.random.default_rng(4)
+    model = replace(robot(name), payload=payload(rng)).build()
+    t = np.linspace(0, 1, 25)
+    q, qd, qdd = smooth_motion(model, t, rng)
+    base = base_motion(t, rng, vertical_spin_only=False)
+    out = evaluate_chunk(model, q, qd, qdd, base, reactions=False)
+    w0, wd0, a0, _ = base_frame_motion(model, base, len(t))
+    for k in range(len(t)):
+        expected = rnea_one(model, out["q_tree"][k], out["qd_tree"][k], out["qdd_tree"][k],
+                            w0[:, k], wd0[:, k], a0[:, k], model.tool_force, model.tool_moment)
+        got = out["tau_tree"][k]
+        assert np.abs(got - expected).max() <= 1e-12 * max(1.0, np.abs(expected).max())
+
+
+def test_still_base_equals_no_base():
+    model = robot("seven_bar").build()
+    rng = np.random.default_rng(5)
+    q, qd, qdd = smooth_motion(model, T[:50], rng)
+    assert np.array_equal(inverse_dynamics(model, q, qd, qdd, BaseMotion()),
+                          inverse_dynamics(model, q, qd, qdd))
