@@ -3,6 +3,8 @@ with random base motion and payload: power balance, linearity in the acceleratio
 Jacobian relation, the velocity Jacobian, and the batched tree passes against the oracle."""
 from dataclasses import replace
 
+import zlib
+
 import numpy as np
 import pytest
 
@@ -18,30 +20,34 @@ DT = 1e-3
 T = np.arange(0.0, 1.0 + DT / 2, DT)
 
 
+def ddt(x):
+    """Fourth-order central difference of samples at DT (drops two samples at each end)."""
+    return (-x[4:] + 8 * x[3:-1] - 8 * x[1:-3] + x[:-4]) / (12 * DT)
+
+
 @pytest.mark.parametrize("gravity_on", [True, False], ids=["gravity", "no-gravity"])
 @pytest.mark.parametrize("name", ALL)
 def test_power_balance(name, gravity_on):
-    """d(KE)/dt = Σ effort·qd + base power + tool-wrench power + gravity power, by central
-    differences at 1 ms; tolerance 2e-5 of the largest power term (the O(dt²) error is ~1e-6)."""
-    rng = np.random.default_rng(abs(hash((name, gravity_on))) % 2**32)
+    """d(KE)/dt = Σ effort·qd + base power + tool-wrench power + gravity power, by fourth-order
+    central differences at 1 ms; tolerance 1e-7 of the largest power term (the difference
+    formula's own error is below 1e-9 of it)."""
+    rng = np.random.default_rng(zlib.crc32(f"{name}{gravity_on}".encode()))
     spec = replace(robot(name), payload=payload(rng),
                    gravity=(0, 0, -9.81) if gravity_on else (0, 0, 0))
     model = spec.build()
     q, qd, qdd = smooth_motion(model, T, rng)
     base = base_motion(T, rng, vertical_spin_only=gravity_on)
     res = evaluate(model, T, q, qd, qdd, base)
-    ke = res["kinetic_energy"]
-    dke = (ke[2:] - ke[:-2]) / (2 * DT)
+    dke = ddt(res["kinetic_energy"])
     terms = [np.sum(res["effort"] * qd, axis=1), res["base_power"], res["tool_power"],
              res["gravity_power"]]
-    power = sum(terms)[1:-1]
+    power = sum(terms)[2:-2]
     scale = max(np.abs(x).max() for x in terms)
-    assert np.abs(dke - power).max() <= 2e-5 * scale
+    assert np.abs(dke - power).max() <= 1e-7 * scale
     if gravity_on:  # potential energy with a still base: d(PE)/dt = -gravity power
         res0 = evaluate(model, T, q, qd, qdd)
-        pe = res0["potential_energy"]
-        dpe = (pe[2:] - pe[:-2]) / (2 * DT)
-        assert np.abs(dpe + res0["gravity_power"][1:-1]).max() <= 2e-5 * max(1.0, np.abs(dpe).max())
+        dpe = ddt(res0["potential_energy"])
+        assert np.abs(dpe + res0["gravity_power"][2:-2]).max() <= 1e-7 * max(1.0, np.abs(dpe).max())
     assert res["closure_residual"].max() <= 1e-10
 
 
@@ -90,10 +96,9 @@ def test_velocity_jacobian(name):
     model = robot(name).build()
     q, qd, qdd = smooth_motion(model, T[:200], rng)
     res = evaluate(model, T[:200], q, qd, qdd, jacobian=True)
-    p = res["tool_position"]
-    v_fd = (p[2:] - p[:-2]) / (2 * DT)
-    v_j = np.einsum("nij,nj->ni", res["jacobian"][:, :3], qd)[1:-1]
-    assert np.abs(v_fd - v_j).max() <= 1e-5 * max(1.0, np.abs(v_j).max())
+    v_fd = ddt(res["tool_position"])
+    v_j = np.einsum("nij,nj->ni", res["jacobian"][:, :3], qd)[2:-2]
+    assert np.abs(v_fd - v_j).max() <= 1e-8 * max(1.0, np.abs(v_j).max())
 
 
 @pytest.mark.parametrize("name", ALL)
