@@ -170,16 +170,24 @@ def bias(st: ModuleStructure, ch: Chain, geo: Geometry, qd: np.ndarray) -> np.nd
 
 
 class GeneralClosure:
-    """The closure kernel for any module: cut residuals, Jacobian and bias from chain poses."""
+    """The closure kernel for any module: cut residuals, Jacobian and bias from chain poses.
+    Outputs are samples last: residual (m, n), Jacobian (m, n_coord, n), bias (m, n)."""
 
     def __init__(self, st: ModuleStructure):
         self.st, self.ch = st, chain(st)
         self.scale = self.ch.scale
+        self._last = (None, None)
 
-    def evaluate(self, q, qd=None):
-        """(residual (n, m), Jacobian (n, m, n_coord), bias (n, m) or None without qd)."""
+    def evaluate(self, q):
+        """(residual, Jacobian) at module coordinates q (n, n_coord)."""
         geo = geometry(self.st, self.ch, q)
-        return geo.residual, geo.jac, (None if qd is None else bias(self.st, self.ch, geo, qd))
+        self._last = (q, geo)
+        return np.ascontiguousarray(geo.residual.T), np.ascontiguousarray(geo.jac.transpose(1, 2, 0))
+
+    def bias(self, q, qd):
+        """J̇ qd (m, n) at q (n, n_coord), module rates qd (n, n_coord)."""
+        geo = self._last[1] if self._last[0] is q else geometry(self.st, self.ch, q)
+        return np.ascontiguousarray(bias(self.st, self.ch, geo, qd).T)
 
     def reaction_geometry(self, q) -> Geometry:
         return geometry(self.st, self.ch, q)

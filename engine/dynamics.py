@@ -13,6 +13,7 @@ from . import loops
 from .base_motion import BaseMotion
 from .errors import MBMAPError
 from .model import Model
+from .reduced import effort_model
 from .tree import backward, forward
 
 DEFAULT_CHUNK = 2048
@@ -44,9 +45,11 @@ def base_frame_motion(model: Model, base: BaseMotion | None, n: int, *, velociti
     RT = model.base_rotation.T
     g = model.gravity if gravity else np.zeros(3)
     if base is None or base.is_still:
-        zero = np.zeros((3, n))
         a0 = np.repeat((RT @ -g)[:, None], n, axis=1)
-        return zero, zero, a0, (zero if velocities else None)
+        if not velocities:     # a base that does not turn: the passes skip its terms
+            return None, None, a0, None
+        zero = np.zeros((3, n))
+        return zero, zero, a0, zero
     w, wd, acc, vel = base.sampled(n)
     a0 = RT @ (acc - g).T
     v0 = RT @ vel.T if velocities else None
@@ -103,8 +106,10 @@ def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=N
         qdt = np.concatenate([qda, closure.qd_p])
         qddt = np.concatenate([qdda, closure.qdd_p])
     w0, wd0, a0, v0 = base_frame_motion(model, base, n, velocities=velocities, gravity=gravity)
-    motion = forward(model, qt, qdt, qddt, w0, wd0, a0, v0, every_body=reactions or velocities)
-    loads = backward(model, motion, n, external=external)
+    full = reactions or velocities
+    tree_model = model if full else effort_model(model)
+    motion = forward(tree_model, qt, qdt, qddt, w0, wd0, a0, v0, every_body=full)
+    loads = backward(tree_model, motion, n, external=external, interfaces=full)
     tau_tree = loads.tau
     out = {"q_tree": qt.T, "qd_tree": qdt.T, "qdd_tree": qddt.T, "motion": motion,
            "f_in": loads.f_in.transpose(2, 0, 1), "n_in": loads.n_in.transpose(2, 0, 1),

@@ -18,6 +18,7 @@ import numpy as np
 from .errors import AssemblyError, ConditioningWarning, SingularityError
 from .model import Model, ModuleInfo
 from .planar_closure import closure_kernel
+from .smallmat import condition_1norm, inverse, matmul, matvec
 
 NEWTON_TOL = 1e-12          # closure residual [m, or rad for axis cuts], scaled by module size
 NEWTON_MAX_ITER = 30
@@ -38,7 +39,7 @@ def _idx(index, i):
 @dataclass
 class ModuleClosure:
     """One module's loop solution over n samples. active/passive: tree coordinates;
-    q_p, qd_p, qdd_p (m, n); G (m, k, n): qd_p = G qd_a; Jp_inv (n, m, m) the inverse passive
+    q_p, qd_p, qdd_p (m, n); G (m, k, n): qd_p = G qd_a; Jp_inv (m, m, n) the inverse passive
     Jacobian; residual (n,) max |Φ|; condition (n,) 1-norm condition number of J_p; q (n, k+m)
     the module coordinates at the solution; lam (n, m) the cut forces once known."""
 
@@ -71,24 +72,23 @@ class Closure:
 
 def _newton(kernel, info, qa, qp, times, index=None):
     """Newton on the closure for all samples at once from guesses qp (n, m); qa (n, k).
-    Returns (qp, residual, Jacobian) at the solution and the iteration count."""
+    Returns qp, the residual (m, n) and Jacobian (m, k + m, n) there, and the iterations."""
     tol = NEWTON_TOL * kernel.scale
     k = qa.shape[1]
     for it in range(NEWTON_MAX_ITER + 1):
-        res, jac, _ = kernel.evaluate(np.concatenate([qa, qp], axis=1))
-        err = np.abs(res).max(axis=1)
+        res, jac = kernel.evaluate(np.concatenate([qa, qp], axis=1))
+        err = np.abs(res).max(axis=0)
         todo = ~(err <= tol)
         if not todo.any():
             return qp, res, jac, it
         if it == NEWTON_MAX_ITER or not np.all(np.isfinite(err)):
             break
-        Jp = jac[todo][:, :, k:]
-        try:
-            step = np.linalg.solve(Jp, res[todo][:, :, None])[:, :, 0]
-        except np.linalg.LinAlgError:
-            bad = np.nonzero(todo)[0][int(np.argmin(np.abs(np.linalg.det(Jp))))]
+        inv, det = inverse(jac[:, k:][:, :, todo])
+        if not np.all(np.isfinite(inv)):
+            bad = np.nonzero(todo)[0][int(np.argmin(np.abs(det)))]
             raise SingularityError(f"module '{info.name}': the loop's passive-joint Jacobian is "
-                                   f"singular at {_at(times, _idx(index, bad))}") from None
+                                   f"singular at {_at(times, _idx(index, bad))}")
+        step = matvec(inv, res[:, todo]).T
         shrink = np.maximum(1.0, np.abs(step).max(axis=1, keepdims=True) / NEWTON_STEP_LIMIT)
         qp = qp.copy()
         qp[todo] -= step / shrink
@@ -102,9 +102,9 @@ def _newton(kernel, info, qa, qp, times, index=None):
 def _predict(kernel, qa_from, qp_from, qa_to):
     """First-order prediction of passive positions (n, m) at qa_to from a solved pose."""
     k = qa_from.shape[1]
-    _, jac, _ = kernel.evaluate(np.concatenate([qa_from, qp_from], axis=1))
-    G = -np.linalg.solve(jac[:, :, k:], jac[:, :, :k])
-    return qp_from + np.einsum("nij,nj->ni", G, qa_to - qa_from)
+    _, jac = kernel.evaluate(np.concatenate([qa_from, qp_from], axis=1))
+    inv, _ = inverse(jac[:, k:])
+    return qp_from - matvec(matmul(inv, jac[:, :k]), (qa_to - qa_from).T).T
 
 
 def _from_home(kernel, info, qa_home, qp_home, qa0, times, max_step=MARCH_STEP):
@@ -153,25 +153,6 @@ def _continuation(kernel, info, qa, times, warm):
     return guess, iters
 
 
-def _inverse_and_condition(Jp):
-    """Inverses (n, m, m) and 1-norm condition numbers (n,) of the passive Jacobians."""
-    if Jp.shape[1] == 2:
-        a, b, c, d = Jp[:, 0, 0], Jp[:, 0, 1], Jp[:, 1, 0], Jp[:, 1, 1]
-        det = a * d - b * c
-        ok = np.abs(det) > 0
-        inv_det = np.where(ok, 1.0 / np.where(ok, det, 1.0), np.inf)
-        inv = np.stack([np.stack([d, -b], -1), np.stack([-c, a], -1)], 1) * inv_det[:, None, None]
-    else:
-        det = np.linalg.det(Jp)
-        ok = np.abs(det) > 0
-        inv = np.full_like(Jp, np.inf)
-        if ok.any():
-            inv[ok] = np.linalg.inv(Jp[ok])
-    with np.errstate(invalid="ignore"):
-        cond = np.abs(Jp).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
-    return inv, np.where(ok & np.isfinite(cond), cond, np.inf)
-
-
 def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=None) -> ModuleClosure:
     """Solve one closed-chain module; qa, qda, qdda (k, n) its active motion."""
     info: ModuleInfo = model.modules[index]
@@ -185,7 +166,9 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
         guess, iters = _continuation(kernel, info, qa_n, times, warm)
     qp, res, jac, it = _newton(kernel, info, qa_n, guess, times)
     q_mod = np.concatenate([qa_n, qp], axis=1)
-    Jp_inv, cond = _inverse_and_condition(jac[:, :, k:])
+    Jp = jac[:, k:]
+    Jp_inv, _ = inverse(Jp)
+    cond = condition_1norm(Jp, Jp_inv)
     if not np.all(cond < COND_FAIL):
         i = int(np.nonzero(~(cond < COND_FAIL))[0][0])
         raise SingularityError(f"module '{info.name}': the mechanism is at a singular pose at "
@@ -194,13 +177,12 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
         i = int(np.argmax(cond))
         warnings.warn(f"module '{info.name}': close to a singular pose, condition number "
                       f"{cond[i]:.3g} at {_at(times, i)}", ConditioningWarning, stacklevel=4)
-    G = -Jp_inv @ jac[:, :, :k]                                     # (n, m, k)
-    qd_p = np.einsum("nik,kn->in", G, qda)
-    _, _, bias = kernel.evaluate(q_mod, np.concatenate([qda.T, qd_p.T], axis=1))
-    qdd_p = np.einsum("nik,kn->in", G, qdda) - np.einsum("nij,nj->in", Jp_inv, bias)
+    G = -matmul(Jp_inv, jac[:, :k])                                 # (m, k, n)
+    qd_p = matvec(G, qda)
+    bias = kernel.bias(q_mod, np.concatenate([qda.T, qd_p.T], axis=1))
+    qdd_p = matvec(G, qdda) - matvec(Jp_inv, bias)
     return ModuleClosure(index, info.name, info.active, info.passive, qp.T.copy(), qd_p, qdd_p,
-                         G.transpose(1, 2, 0), Jp_inv, np.abs(res).max(axis=1), cond,
-                         max(iters, it), q_mod)
+                         G, Jp_inv, np.abs(res).max(axis=0), cond, max(iters, it), q_mod)
 
 
 def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None) -> Closure:
@@ -226,7 +208,7 @@ def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None) -> Closure:
 def cut_loads(closure: Closure, tau_tree: np.ndarray) -> None:
     """λ = J_p⁻ᵀ τ_tree,p for each module (stored on the module closure, (n, m))."""
     for mc in closure.modules:
-        mc.lam = np.einsum("nji,jn->ni", mc.Jp_inv, tau_tree[list(mc.passive)])
+        mc.lam = np.einsum("jin,jn->ni", mc.Jp_inv, tau_tree[list(mc.passive)])
 
 
 def joint_reactions(model: Model, loads, motion, closure) -> dict:

@@ -71,46 +71,55 @@ class PlanarClosure(GeneralClosure):
             delta.append(d)
             E.append(np.exp(1j * d))
             o.append(o[par] + self.rho[b] * E[par] if par >= 0 else np.full(n, self.rho[b]))
-        return delta, E, o
+        return E, o
 
-    def evaluate(self, q, qd=None):
+    def evaluate(self, q):
+        """(residual (m, n), Jacobian (m, n_coord, n)) at module coordinates q (n, n_coord)."""
         ch = self.ch
         n = q.shape[0]
-        _, E, o = self._poses(q)
+        E, o = self._poses(q)
+        self._last = (q, (E, o))
         m = 2 * len(self.cuts)
-        res = np.empty((n, m))
-        jac = np.zeros((n, m, q.shape[1]))
-        bias = None if qd is None else np.empty((n, m))
-        if qd is not None:
-            rate = []
-            for b, par in enumerate(ch.parent):
-                r = rate[par] if par >= 0 else np.zeros(n)
-                if ch.coord[b] >= 0:
-                    r = r + self.sigma[b] * qd[:, ch.coord[b]]
-                rate.append(r)
+        res = np.empty((m, n))
+        jac = np.zeros((m, q.shape[1], n))
         for c, (ba, ca, bb, cb) in enumerate(self.cuts):
-            dw = np.zeros(n, dtype=complex)
-            dd = np.zeros(n, dtype=complex)
+            dw = 0.0
             for sign, body, local in ((1.0, ba, ca), (-1.0, bb, cb)):
                 point = o[body] + local * E[body]
-                dw += sign * point
+                dw = dw + sign * point
                 for j in ch.ancestors[body]:
                     k = ch.coord[j]
                     if k >= 0:
-                        col = sign * 1j * self.sigma[j] * (point - o[j])
-                        jac[:, 2 * c, k] += col.real
-                        jac[:, 2 * c + 1, k] -= col.imag
-                if qd is not None:
-                    acc = local * E[body] * rate[body] ** 2
-                    for j in ch.ancestors[body]:
-                        par = ch.parent[j]
-                        if par >= 0:
-                            acc = acc + self.rho[j] * E[par] * rate[par] ** 2
-                    dd -= sign * acc
-            res[:, 2 * c], res[:, 2 * c + 1] = dw.real, -dw.imag
-            if qd is not None:
-                bias[:, 2 * c], bias[:, 2 * c + 1] = dd.real, -dd.imag
-        return res, jac, bias
+                        col = (sign * self.sigma[j]) * (point - o[j])   # ∂w/∂q = i σ (p − o)
+                        jac[2 * c, k] -= col.imag
+                        jac[2 * c + 1, k] -= col.real
+            res[2 * c], res[2 * c + 1] = dw.real, -dw.imag
+        return res, jac
+
+    def bias(self, q, qd):
+        """J̇ qd (m, n): minus the sum of each path term times its body's squared rate."""
+        ch = self.ch
+        n = q.shape[0]
+        E, o = self._last[1] if self._last[0] is q else self._poses(q)
+        rates, rate = [], []                  # each body's angular rate, and its square
+        for b, par in enumerate(ch.parent):
+            r = rates[par] if par >= 0 else np.zeros(n)
+            if ch.coord[b] >= 0:
+                r = r + self.sigma[b] * qd[:, ch.coord[b]]
+            rates.append(r)
+            rate.append(r * r)
+        out = np.empty((2 * len(self.cuts), n))
+        for c, (ba, ca, bb, cb) in enumerate(self.cuts):
+            dd = 0.0
+            for sign, body, local in ((1.0, ba, ca), (-1.0, bb, cb)):
+                acc = local * E[body] * rate[body]
+                for j in ch.ancestors[body]:
+                    par = ch.parent[j]
+                    if par >= 0:
+                        acc = acc + self.rho[j] * E[par] * rate[par]
+                dd = dd - sign * acc
+            out[2 * c], out[2 * c + 1] = dd.real, -dd.imag
+        return out
 
 
 def closure_kernel(st: ModuleStructure) -> GeneralClosure:

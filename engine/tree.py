@@ -27,6 +27,9 @@ class _Plan:
     input_RT: tuple      # per module: I rotation transposed
     input_SP: tuple      # per module: SP of the input frame position
     root_module: dict    # root body -> module index
+    plain_rotation: np.ndarray   # (nb,) bool: the joint placement's rotation is the identity
+    at_origin: np.ndarray        # (nb,) bool: the joint sits at its parent's origin
+    massive: np.ndarray          # (nb,) bool: the body has mass or inertia
 
 
 def plan(model: Model) -> _Plan:
@@ -44,7 +47,10 @@ def plan(model: Model) -> _Plan:
         R0d=np.einsum("bij,bj->bi", model.rotation, model.axis),
         input_RT=tuple(np.ascontiguousarray(i.input_rotation.T) for i in model.modules),
         input_SP=tuple(neg_skew(i.input_position) for i in model.modules),
-        root_module=root_module)
+        root_module=root_module,
+        plain_rotation=np.array([np.array_equal(R, np.eye(3)) for R in model.rotation], dtype=bool),
+        at_origin=np.array([not np.any(x) for x in model.position], dtype=bool),
+        massive=(model.mass > 0) | np.any(model.inertia != 0, axis=(1, 2)))
     object.__setattr__(model, "_plan", p)
     return p
 
@@ -67,10 +73,12 @@ class TreeMotion:
 
 def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False) -> TreeMotion:
     """Forward pass. q, qd, qdd: (n_tree, n) tree coordinates. w0, wd0, a0, v0: base-frame
-    motion (3, n) in the base frame (a0 classical, minus gravity); v0 None skips velocities.
-    every_body=False skips bodies whose motion cannot affect efforts (massless leaves)."""
+    motion (3, n) in the base frame (a0 classical, minus gravity; w0, wd0 None for a base that
+    does not turn); v0 None skips velocities. every_body=False skips bodies whose motion cannot
+    affect efforts (massless leaves)."""
     pl = plan(model)
     nb = model.n_bodies
+    n = a0.shape[1]
     W, WD, A, V, CS, RR = ([None] * nb for _ in range(6))
     want_v = v0 is not None
     for b in range(nb):
@@ -82,33 +90,46 @@ def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False)
         else:
             wp, wdp, ap, vp = W[p], WD[p], A[p], V[p]
         kind = model.kind[b]
-        R0T = pl.R0T[b]
+        turning = wp is not None
         if kind == PRISMATIC:
-            i = model.coord[b]
-            s = q[i] + model.offset[b]
-            r = model.position[b][:, None] + pl.R0d[b][:, None] * s
+            r = model.position[b][:, None] + pl.R0d[b][:, None] * (q[model.coord[b]] + model.offset[b])
             RR[b] = r
-            u = cross(wp, r)
-            acc = ap + cross(wdp, r) + cross(wp, u)
+            if turning:
+                u = cross(wp, r)
+                acc = ap + cross(wdp, r) + cross(wp, u)
+            else:
+                u, acc = None, ap
+        elif pl.at_origin[b] or not turning:
+            u, acc = None, ap
         else:
             u = pl.SP[b] @ wp
-            acc = ap + pl.SP[b] @ wdp + cross(wp, u)
-        wl = R0T @ wp
-        wdl = R0T @ wdp
-        al = R0T @ acc
+            acc = ap + pl.SP[b] @ wdp
+            acc += cross(wp, u)
+        if pl.plain_rotation[b]:
+            wl, wdl, al = wp, wdp, acc
+        else:
+            R0T = pl.R0T[b]
+            wl = R0T @ wp if turning else None
+            wdl = R0T @ wdp if turning else None
+            al = R0T @ acc
         if want_v:
-            vl = R0T @ (vp + u)
+            vl = vp if u is None else vp + u
+            if not pl.plain_rotation[b]:
+                vl = pl.R0T[b] @ vl
         if kind == REVOLUTE:
             i = model.coord[b]
             ang = q[i] + model.offset[b]
             c, s = np.cos(ang), np.sin(ang)
             CS[b] = (c, s)
-            wl = rotz_t(c, s, wl)
-            wdl = rotz_t(c, s, wdl)
             al = rotz_t(c, s, al)
             rate = qd[i]
-            wdl[0] += wl[1] * rate
-            wdl[1] -= wl[0] * rate
+            if turning:
+                wl = rotz_t(c, s, wl)
+                wdl = rotz_t(c, s, wdl)
+                wdl[0] += wl[1] * rate
+                wdl[1] -= wl[0] * rate
+            else:
+                wl, wdl = np.zeros((3, n)), np.zeros((3, n))
             wdl[2] += qdd[i]
             wl[2] += rate
             if want_v:
@@ -116,10 +137,12 @@ def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False)
         elif kind == PRISMATIC:
             i = model.coord[b]
             d = model.axis[b][:, None]
-            rate, acc_s = qd[i], qdd[i]
-            al += 2.0 * cross(wl, d * rate) + d * acc_s
+            rate = qd[i]
+            al = al + d * qdd[i]
+            if turning:
+                al += 2.0 * cross(wl, d * rate)
             if want_v:
-                vl += d * rate
+                vl = vl + d * rate
         W[b], WD[b], A[b] = wl, wdl, al
         if want_v:
             V[b] = vl
@@ -144,20 +167,28 @@ def inertial_wrench(model: Model, b: int, w, wd, a):
     """Inertial force F = m a_c and moment about the body origin N + c × F (3, n), body frame."""
     pl = plan(model)
     m = model.mass[b]
+    if w is None:       # a body that does not turn
+        F = m * a
+        return F, -pl.SC[b] @ F
     I = model.inertia[b]
-    ac = a + pl.SC[b] @ wd + cross(w, pl.SC[b] @ w)
+    ac = a + pl.SC[b] @ wd
+    ac += cross(w, pl.SC[b] @ w)
     F = m * ac
-    N = I @ wd + cross(w, I @ w) - pl.SC[b] @ F
+    N = I @ wd
+    N += cross(w, I @ w)
+    N -= pl.SC[b] @ F
     return F, N
 
 
-def backward(model: Model, motion: TreeMotion, n: int, *, external=True) -> TreeLoads:
-    """Inverse pass from the tips back to the base (seed eq. 15–17, 24)."""
+def backward(model: Model, motion: TreeMotion, n: int, *, external=True,
+             interfaces=True) -> TreeLoads:
+    """Inverse pass from the tips back to the base (seed eq. 15–17, 24). interfaces=False
+    skips the module input wrenches (f_in, n_in are then zeros)."""
     pl = plan(model)
     nb = model.n_bodies
     f_acc, n_acc = [None] * nb, [None] * nb
     for b in range(nb):
-        if motion.w[b] is not None and (model.mass[b] > 0 or np.any(model.inertia[b])):
+        if motion.a[b] is not None and pl.massive[b]:
             f_acc[b], n_acc[b] = inertial_wrench(model, b, motion.w[b], motion.wd[b], motion.a[b])
     tb = model.tool_body
     fe, ne = model.tool_force, model.tool_moment
@@ -179,25 +210,28 @@ def backward(model: Model, motion: TreeMotion, n: int, *, external=True) -> Tree
         if kind == REVOLUTE:
             tau[i] = nbm[2]
             c, s = motion.cs[b]
-            fp = model.rotation[b] @ rotz(c, s, fb)
-            npar = model.rotation[b] @ rotz(c, s, nbm) - pl.SP[b] @ fp
+            fb, nbm = rotz(c, s, fb), rotz(c, s, nbm)
         elif kind == PRISMATIC:
             tau[i] = model.axis[b] @ fb
-            fp = model.rotation[b] @ fb
-            npar = model.rotation[b] @ nbm + cross(motion.r[b], fp)
+        if pl.plain_rotation[b]:
+            fp, npar = fb, nbm
         else:
-            fp = model.rotation[b] @ fb
-            npar = model.rotation[b] @ nbm - pl.SP[b] @ fp
+            fp, npar = model.rotation[b] @ fb, model.rotation[b] @ nbm
+        if kind == PRISMATIC:
+            npar = npar + cross(motion.r[b], fp)
+        elif not pl.at_origin[b]:
+            npar = npar - pl.SP[b] @ fp
         p = model.parent[b]
-        m = pl.root_module.get(b)
+        m = pl.root_module.get(b) if interfaces else None
         if m is not None:
             # into the module's input frame: f_I = Rᵀ f, n_I = Rᵀ (n - p_I × f)
             f_in[m] += pl.input_RT[m] @ fp
             n_in[m] += pl.input_RT[m] @ (npar + pl.input_SP[m] @ fp)
         if p >= 0:
-            if f_acc[p] is None:
-                f_acc[p], n_acc[p] = fp, npar
+            if f_acc[p] is None:   # the parent's accumulators must not alias this body's loads
+                f_acc[p] = fp.copy() if fp is f_acc[b] else fp
+                n_acc[p] = npar.copy() if npar is n_acc[b] else npar
             else:
-                f_acc[p] = f_acc[p] + fp
-                n_acc[p] = n_acc[p] + npar
+                f_acc[p] += fp
+                n_acc[p] += npar
     return TreeLoads(tau, f_acc, n_acc, f_in, n_in)
