@@ -72,15 +72,17 @@ class Closure:
 
 def _newton(kernel, info, qa, qp, times, index=None):
     """Newton on the closure for all samples at once from guesses qp (n, m); qa (n, k).
-    Returns qp, the residual (m, n) and Jacobian (m, k + m, n) there, and the iterations."""
+    Returns the module coordinates (n, k + m) at the solution, the residual (m, n) and
+    Jacobian (m, k + m, n) there, and the iterations."""
     tol = NEWTON_TOL * kernel.scale
     k = qa.shape[1]
     for it in range(NEWTON_MAX_ITER + 1):
-        res, jac = kernel.evaluate(np.concatenate([qa, qp], axis=1))
+        q = np.concatenate([qa, qp], axis=1)
+        res, jac = kernel.evaluate(q)
         err = np.abs(res).max(axis=0)
         todo = ~(err <= tol)
         if not todo.any():
-            return qp, res, jac, it
+            return q, res, jac, it
         if it == NEWTON_MAX_ITER or not np.all(np.isfinite(err)):
             break
         inv, det = inverse(jac[:, k:][:, :, todo])
@@ -116,8 +118,8 @@ def _from_home(kernel, info, qa_home, qp_home, qa0, times, max_step=MARCH_STEP):
     for s in range(1, steps + 1):
         qa_s = (qa_home + (qa0 - qa_home) * s / steps)[None]
         guess = _predict(kernel, qa_prev, qp_prev, qa_s)
-        qp_prev, _, _, it = _newton(kernel, info, qa_s, guess, times, np.array([0]))
-        qa_prev = qa_s
+        q_s, _, _, it = _newton(kernel, info, qa_s, guess, times, np.array([0]))
+        qa_prev, qp_prev = qa_s, q_s[:, qa_s.shape[1]:]
         iters = max(iters, it)
     return qp_prev, iters
 
@@ -131,8 +133,9 @@ def _continuation(kernel, info, qa, times, warm):
     n, k = qa.shape
     m = len(st.passive_joints)
     if warm is not None:
-        qp0, _, _, iters = _newton(kernel, info, qa[:1], np.asarray(warm, float).reshape(1, m),
-                                   times, np.array([0]))
+        q0, _, _, iters = _newton(kernel, info, qa[:1], np.asarray(warm, float).reshape(1, m),
+                                  times, np.array([0]))
+        qp0 = q0[:, k:]
     else:
         qa_home, qp_home = (np.zeros(k), np.zeros(m)) if st.home is None else st.home
         qp0, iters = _from_home(kernel, info, np.asarray(qa_home, float),
@@ -145,8 +148,8 @@ def _continuation(kernel, info, qa, times, warm):
     for j in range(1, len(anchors)):
         a, b = anchors[j - 1], anchors[j]
         guess = _predict(kernel, qa[a:a + 1], qp_anchor[j - 1:j], qa[b:b + 1])
-        qp_anchor[j:j + 1], _, _, it = _newton(kernel, info, qa[b:b + 1], guess, times,
-                                               np.array([b]))
+        q_b, _, _, it = _newton(kernel, info, qa[b:b + 1], guess, times, np.array([b]))
+        qp_anchor[j:j + 1] = q_b[:, k:]
         iters = max(iters, it)
     owner = np.searchsorted(anchors, np.arange(n), side="right") - 1
     guess = _predict(kernel, qa[anchors[owner]], qp_anchor[owner], qa)
@@ -164,8 +167,8 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
         guess, iters = np.asarray(st.assembly_guess(qa_n), dtype=float).reshape(n, -1), 0
     else:
         guess, iters = _continuation(kernel, info, qa_n, times, warm)
-    qp, res, jac, it = _newton(kernel, info, qa_n, guess, times)
-    q_mod = np.concatenate([qa_n, qp], axis=1)
+    q_mod, res, jac, it = _newton(kernel, info, qa_n, guess, times)
+    qp = q_mod[:, k:]
     Jp = jac[:, k:]
     Jp_inv, _ = inverse(Jp)
     cond = condition_1norm(Jp, Jp_inv)

@@ -30,6 +30,8 @@ class _Plan:
     plain_rotation: np.ndarray   # (nb,) bool: the joint placement's rotation is the identity
     at_origin: np.ndarray        # (nb,) bool: the joint sits at its parent's origin
     massive: np.ndarray          # (nb,) bool: the body has mass or inertia
+    com_at_origin: np.ndarray    # (nb,) bool
+    diagonal_inertia: np.ndarray  # (nb,) bool
 
 
 def plan(model: Model) -> _Plan:
@@ -50,7 +52,10 @@ def plan(model: Model) -> _Plan:
         root_module=root_module,
         plain_rotation=np.array([np.array_equal(R, np.eye(3)) for R in model.rotation], dtype=bool),
         at_origin=np.array([not np.any(x) for x in model.position], dtype=bool),
-        massive=(model.mass > 0) | np.any(model.inertia != 0, axis=(1, 2)))
+        massive=(model.mass > 0) | np.any(model.inertia != 0, axis=(1, 2)),
+        com_at_origin=~np.any(model.com != 0, axis=1),
+        diagonal_inertia=np.array([np.array_equal(I, np.diag(np.diag(I))) for I in model.inertia],
+                                  dtype=bool))
     object.__setattr__(model, "_plan", p)
     return p
 
@@ -171,12 +176,21 @@ def inertial_wrench(model: Model, b: int, w, wd, a):
         F = m * a
         return F, -pl.SC[b] @ F
     I = model.inertia[b]
-    ac = a + pl.SC[b] @ wd
-    ac += cross(w, pl.SC[b] @ w)
-    F = m * ac
-    N = I @ wd
-    N += cross(w, I @ w)
-    N -= pl.SC[b] @ F
+    if pl.com_at_origin[b]:
+        F = m * a
+    else:
+        ac = a + pl.SC[b] @ wd
+        ac += cross(w, pl.SC[b] @ w)
+        F = m * ac
+    if pl.diagonal_inertia[b]:
+        d = np.diag(I)[:, None]
+        N = d * wd
+        N += cross(w, d * w)
+    else:
+        N = I @ wd
+        N += cross(w, I @ w)
+    if not pl.com_at_origin[b]:
+        N -= pl.SC[b] @ F
     return F, N
 
 

@@ -17,7 +17,7 @@ import numpy as np
 from engine.structure import Cut, Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
-from .planar import R_PLANE, angle_of, circle_intersection, direction, wrap
+from .planar import R_PLANE, circle_intersection, direction, point
 from .schema import Parameter, angle, body_parameters, joint_limits, length, tube
 from .serial import R_ARM_OUT
 
@@ -33,10 +33,6 @@ def _rod(name, length_, mass_end=0.0, radius=0.03):
 def _in_plane(r, beta):
     """A point at distance r and angle beta from a link's x axis, in the link frame (3,)."""
     return (r * math.cos(beta), r * math.sin(beta), 0.0)
-
-
-def _xz(p):
-    return np.array([p[0], p[2]], dtype=float)
 
 
 def _pivot(name, parent, position, v, prefix=None, offset=0.0, active=False, in_plane=False):
@@ -84,13 +80,11 @@ class ParallelElbow(ModuleType):
         cuts = [Cut("D", "planar", 2, D_local, 1, (v["r2"], 0, 0))]
 
         def guess(qa):
-            crank = qa[:, 0] + v["phi0"]
-            B = _xz(A) + v["r1"] * direction(crank)
-            Ep = np.broadcast_to(_xz(E), B.shape)
-            D = circle_intersection(B, v["r2"], Ep, v["r3"], v["branch"])
-            coupler = angle_of(D - B)
-            output = angle_of(D - Ep) - v["beta3"]
-            return np.stack([wrap(coupler - crank), wrap(output)], axis=1)
+            crank = direction(qa[:, 0] + v["phi0"])
+            B = point(A) + v["r1"] * crank
+            D = circle_intersection(B, v["r2"], point(E), v["r3"], v["branch"])
+            return np.stack([np.angle((D - B) * crank.conj()),
+                             np.angle((D - point(E)) * np.exp(-1j * v["beta3"]))], axis=1)
 
         return ModuleStructure(name, bodies, joints, Frame(2, (v["L_out"], 0, 0), R_ARM_OUT),
                                cuts, guess)
@@ -147,14 +141,13 @@ class FiveBar(ModuleType):
         cuts = [Cut("C", "planar", 2, C_local, 3, (v["l4"], 0, 0))]
 
         def guess(qa):
-            arm = qa[:, 0] + v["phi0_1"]
-            crank = qa[:, 1] + v["phi0_2"]
-            B1 = _xz(A1) + v["l1"] * direction(arm)
-            B2 = _xz(A2) + v["l2"] * direction(crank)
+            arm = direction(qa[:, 0] + v["phi0_1"])
+            crank = direction(qa[:, 1] + v["phi0_2"])
+            B1 = point(A1) + v["l1"] * arm
+            B2 = point(A2) + v["l2"] * crank
             C = circle_intersection(B1, v["l3"], B2, v["l4"], v["branch"])
-            forearm = angle_of(C - B1) - v["beta3"]
-            rod = angle_of(C - B2)
-            return np.stack([wrap(forearm - arm), wrap(rod - crank)], axis=1)
+            return np.stack([np.angle((C - B1) * arm.conj() * np.exp(-1j * v["beta3"])),
+                             np.angle((C - B2) * crank.conj())], axis=1)
 
         return ModuleStructure(name, bodies, joints, Frame(2, (v["L_out"], 0, 0), R_ARM_OUT),
                                cuts, guess)
@@ -222,22 +215,18 @@ class SevenBar(ModuleType):
                 Cut("H", "planar", 5, H_local, 4, (v["r6"], 0, 0))]
 
         def guess(qa):
-            arm = qa[:, 0] + v["phi0_1"]
-            crank = qa[:, 1] + v["phi0_2"]
-            u_arm = direction(arm)
-            n_arm = direction(arm + math.pi / 2)    # the arm frame's y axis in (x, z)
-            F = _xz(A) + v["f_x"] * u_arm + v["f_y"] * n_arm
-            B = _xz(A) + v["l1"] * u_arm
-            D = _xz(C) + v["r3"] * direction(crank)
+            arm = direction(qa[:, 0] + v["phi0_1"])
+            crank = direction(qa[:, 1] + v["phi0_2"])
+            F = point(A) + (v["f_x"] + 1j * v["f_y"]) * arm     # the arm frame's y is i·x
+            B = point(A) + v["l1"] * arm
+            D = point(C) + v["r3"] * crank
             E = circle_intersection(D, v["r4"], F, v["r5e"], v["branch_E"])
-            coupler1 = angle_of(E - D)
-            bell = angle_of(E - F)
-            G = F + v["r5g"] * direction(bell + v["gamma5"])
+            bell = (E - F) / max(v["r5e"], 1e-12)
+            G = F + v["r5g"] * bell * np.exp(1j * v["gamma5"])
             H = circle_intersection(G, v["r6"], B, v["r2h"], v["branch_H"])
-            coupler2 = angle_of(H - G)
-            forearm = angle_of(H - B) - v["beta2"]
-            return np.stack([wrap(coupler1 - crank), wrap(bell - arm), wrap(coupler2 - bell),
-                             wrap(forearm - arm)], axis=1)
+            return np.stack([np.angle((E - D) * crank.conj()), np.angle(bell * arm.conj()),
+                             np.angle((H - G) * bell.conj()),
+                             np.angle((H - B) * arm.conj() * np.exp(-1j * v["beta2"]))], axis=1)
 
         return ModuleStructure(name, bodies, joints, Frame(5, (v["L_out"], 0, 0), R_ARM_OUT),
                                cuts, guess)
