@@ -57,13 +57,17 @@ def base_frame_motion(model: Model, base: BaseMotion | None, n: int, *, velociti
 
 
 def actuator_efforts(model: Model, tau_rigid, qd, qdd):
-    """(joint-side, motor-side) efforts (N, n_active) from rigid-body efforts and the actuators."""
-    G = np.array([a.gear_ratio for a in model.actuators])
-    Jm = np.array([a.rotor_inertia for a in model.actuators])
-    B = np.array([a.viscous for a in model.actuators])
-    Tc = np.array([a.coulomb for a in model.actuators])
-    tau_m = tau_rigid / G + Jm * G * qdd + B * G * qd + Tc * np.sign(qd)
-    return G * tau_m, tau_m
+    """(joint-side, motor-side) efforts (N, n_active) from rigid-body efforts and the actuators
+    (engine.model.Actuator gives the model)."""
+    acts = model.actuators
+    G = np.array([a.gear_ratio for a in acts])
+    Jm = np.array([a.rotor_inertia for a in acts])
+    B = np.array([a.viscous for a in acts])
+    tc_pos = np.array([a.coulomb for a in acts])
+    tc_neg = np.array([a.coulomb if a.coulomb_negative is None else a.coulomb_negative for a in acts])
+    coulomb = np.abs(G) * (tc_pos * (qd > 0) - tc_neg * (qd < 0))
+    joint = tau_rigid + G * G * (Jm * qdd + B * qd) + coulomb
+    return joint, joint / G
 
 
 def inverse_dynamics(model: Model, q, qd, qdd, base: BaseMotion | None = None, *,

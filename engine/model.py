@@ -52,23 +52,28 @@ class Actuator:
     """Actuator of one active joint (all zero/one by default: a pure rigid-body result).
 
     gear_ratio G (motor rate = G · joint rate); rotor_inertia Jm [kg m²] (motor side); viscous
-    B [N m s/rad] and coulomb Tc [N m] friction on the motor side. Motor-side effort
-    tau_m = tau_joint_rigid / G + Jm G qdd + B G qd + Tc sign(qd); the joint-side effort the
-    actuator must deliver is G · tau_m (for prismatic joints read N for N m)."""
+    B [N m s/rad] and Coulomb friction [N m], both on the motor side: `coulomb` while the joint
+    moves in the positive sense, `coulomb_negative` (default: the same) in the negative sense.
+    Joint-side effort the actuator must deliver:
+        tau = tau_rigid + G² Jm qdd + G² B qd + |G| (coulomb [qd > 0] − coulomb_negative [qd < 0]),
+    and the motor-side effort is tau / G (for prismatic joints read N for N m)."""
 
     gear_ratio: float = 1.0
     rotor_inertia: float = 0.0
     viscous: float = 0.0
     coulomb: float = 0.0
+    coulomb_negative: float | None = None
 
     def __post_init__(self):
-        for name in ("gear_ratio", "rotor_inertia", "viscous", "coulomb"):
-            if not np.isfinite(getattr(self, name)):
+        for name in ("gear_ratio", "rotor_inertia", "viscous", "coulomb", "coulomb_negative"):
+            value = getattr(self, name)
+            if value is not None and not np.isfinite(value):
                 raise ModelError(f"actuator {name} is not a finite number")
         if self.gear_ratio == 0:
             raise ModelError("actuator gear_ratio must not be zero")
-        if self.rotor_inertia < 0 or self.viscous < 0 or self.coulomb < 0:
-            raise ModelError("actuator rotor_inertia, viscous and coulomb must not be negative")
+        if min(self.rotor_inertia, self.viscous, self.coulomb,
+               self.coulomb if self.coulomb_negative is None else self.coulomb_negative) < 0:
+            raise ModelError("actuator rotor_inertia, viscous and Coulomb friction must not be negative")
 
 
 @dataclass(frozen=True)

@@ -105,3 +105,20 @@ def test_chunking_does_not_change_results(ref, spec):
     whole = inverse_dynamics(model, s["q"], s["qd"], s["qdd"])
     pieces = inverse_dynamics(model, s["q"], s["qd"], s["qdd"], chunk=7)
     assert np.abs(whole - pieces).max() <= 1e-12 * np.abs(whole).max()
+
+
+def test_actuator_model_against_the_shipped_puma(ref, spec):
+    """The PUMA as shipped by the Robotics Toolbox (rotor inertia, gear ratio, viscous and
+    asymmetric Coulomb friction on): our actuator model reproduces it; 1e-9 relative."""
+    from engine.model import Actuator
+    links = ref["links"]
+    acts = tuple(Actuator(gear_ratio=L["G_default"], rotor_inertia=L["Jm_default"],
+                          viscous=L["B_default"], coulomb=L["Tc_default"][0],
+                          coulomb_negative=-L["Tc_default"][1]) for L in links)
+    s = ref["samples"]["rtb_default_with_motor_inertia_and_friction"]
+    from engine.evaluate import evaluate
+    q = np.array(s["q"])
+    res = evaluate(replace(spec, actuators=acts).build(), np.arange(len(q)) * 0.1, q, s["qd"], s["qdd"])
+    assert rel_err(res["effort"], s["tau"]) < REL
+    G = np.array([L["G_default"] for L in links])
+    assert np.allclose(res["effort_motor"] * G, res["effort"], rtol=1e-14)
