@@ -45,7 +45,7 @@ def best_of(fn, repeat=5):
 
 def bench_puma(n):
     import pinocchio as pin
-    from pin_models import to_pinocchio
+    from tests.pinocchio_models import to_pinocchio
     model = puma560_from_dh().build()
     q, qd, qdd = motion(n, 6)
     t_mbmap = best_of(lambda: inverse_dynamics(model, q, qd, qdd))
@@ -81,63 +81,15 @@ def bench_t3(n):
 
 
 def bench_fivebar(n):
-    import pinocchio as pin
-    from pin_models import to_pinocchio
+    from tests.pinocchio_models import closed_route
     model = RobotSpec((ModuleSpec("five_bar"),)).build()
-    q, qd, qdd = motion(n, 2, 2)
-    q *= 0.5
-    qd *= 0.5
-    qdd *= 0.5
+    q, qd, qdd = (0.5 * x for x in motion(n, 2, 2))
     t_mbmap = best_of(lambda: inverse_dynamics(model, q, qd, qdd))
-    pm, jid, in_joint, perm = to_pinocchio(model)
-    pd = pm.createData()
-    st = model.modules[0].structure
-    cut = st.cuts[0]
-    ga, gb = model.modules[0].bodies[cut.body_a], model.modules[0].bodies[cut.body_b]
-    fa = pm.addFrame(pin.Frame("Ca", jid[ga], 0, in_joint[ga] * pin.SE3(np.eye(3), cut.point_a), pin.FrameType.OP_FRAME))
-    fb = pm.addFrame(pin.Frame("Cb", jid[gb], 0, in_joint[gb] * pin.SE3(np.eye(3), cut.point_b), pin.FrameType.OP_FRAME))
-    pd = pm.createData()
-    E = np.array([[1.0, 0, 0], [0, 0, 1.0]])
-    act = [i for i in range(4) if perm[i] < 2]       # pin q indices of the active joints
-    pas = [i for i in range(4) if perm[i] >= 2]
-    out0 = evaluate_chunk(model, q[:1], qd[:1], qdd[:1], None, reactions=False)
-    q_start = out0["q_tree"][0][perm]
-    WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
-    def route():
-        tau = np.empty((n, 2))
-        qt = q_start.copy()
-        for i in range(n):
-            qt[act] = q[i][perm[act]]
-            for _ in range(20):                      # closure Newton, warm-started
-                pin.forwardKinematics(pm, pd, qt)
-                pin.updateFramePlacements(pm, pd)
-                r = E @ (pd.oMf[fa].translation - pd.oMf[fb].translation)
-                pin.computeJointJacobians(pm, pd, qt)
-                J = E @ (pin.getFrameJacobian(pm, pd, fa, WORLD)[:3] - pin.getFrameJacobian(pm, pd, fb, WORLD)[:3])
-                if np.abs(r).max() < 1e-12:
-                    break
-                qt[pas] -= np.linalg.solve(J[:, pas], r)
-            G = -np.linalg.solve(J[:, pas], J[:, act])
-            v = np.zeros(4)
-            v[act] = qd[i][perm[act]]
-            v[pas] = G @ v[act]
-            pin.forwardKinematics(pm, pd, qt, v, np.zeros(4))
-            bias = E @ (pin.getFrameClassicalAcceleration(pm, pd, fa, WORLD).linear
-                        - pin.getFrameClassicalAcceleration(pm, pd, fb, WORLD).linear)
-            a = np.zeros(4)
-            a[act] = qdd[i][perm[act]]
-            a[pas] = G @ a[act] - np.linalg.solve(J[:, pas], bias)
-            tt = pin.rnea(pm, pd, qt, v, a)
-            ta = tt[act] + G.T @ tt[pas]
-            tau[i, perm[act]] = ta
-        return tau
-
-    m = min(n, 2000)
-    t_route = best_of(route, 1) * n / n
-    tau_route = route()
+    q_start = evaluate_chunk(model, q[:1], qd[:1], qdd[:1], None, reactions=False)["q_tree"][0]
+    t0 = time.perf_counter()
+    tau_route = closed_route(model, q, qd, qdd, q_start)
+    t_route = time.perf_counter() - t0
     err = np.abs(tau_route - inverse_dynamics(model, q, qd, qdd)).max() / np.abs(tau_route).max()
-    del m
     return {"fivebar_mbmap_us": 1e6 * t_mbmap / n, "fivebar_pin_route_us": 1e6 * t_route / n,
             "fivebar_route_vs_mbmap_rel_err": float(err)}
 

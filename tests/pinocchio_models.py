@@ -1,0 +1,118 @@
+"""Pinocchio models built from an MBMAP engine model, for cross-checks in the tests and
+side-by-side benchmarks (needs the optional `pin` package). Moving joints become Pinocchio RZ /
+prismatic joints with the same placements; massive fixed bodies are appended to their parent
+joint; massless fixed bodies are left out. `closed_route` is the independent per-sample route
+for planar closed loops: closure Newton on Pinocchio frame placements, frame Jacobians, tree
+RNEA and the virtual-work projection."""
+import numpy as np
+import pinocchio as pin
+
+from engine.model import FIXED, PRISMATIC, REVOLUTE
+
+
+def to_pinocchio(model):
+    """(pin.Model, joint id per MBMAP body (0 for the universe), placement of each body frame
+    in its pin joint frame). Tree coordinates map to pin q in body order."""
+    pm = pin.Model()
+    pm.gravity.linear = np.asarray(model.gravity, float)
+    jid = {-1: 0}
+    in_joint = {-1: pin.SE3(model.base_rotation, model.base_position)}
+    order = []
+    for b in range(model.n_bodies):
+        p = int(model.parent[b])
+        placement = in_joint[p] * pin.SE3(model.rotation[b], model.position[b])
+        inertia = pin.Inertia(float(model.mass[b]), model.com[b], model.inertia[b])
+        if model.kind[b] == FIXED:
+            jid[b], in_joint[b] = jid[p], placement
+            if model.mass[b] > 0 or np.any(model.inertia[b]):
+                pm.appendBodyToJoint(jid[p], inertia, placement)
+            continue
+        if model.kind[b] == REVOLUTE:
+            joint = pin.JointModelRZ()
+        elif model.kind[b] == PRISMATIC:
+            joint = pin.JointModelPrismaticUnaligned(model.axis[b])
+        offset = pin.SE3(np.eye(3), np.zeros(3))
+        if model.offset[b] != 0:
+            if model.kind[b] == REVOLUTE:
+                c, s = np.cos(model.offset[b]), np.sin(model.offset[b])
+                offset = pin.SE3(np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]]), np.zeros(3))
+            else:
+                offset = pin.SE3(np.eye(3), model.axis[b] * model.offset[b])
+        jid[b] = pm.addJoint(jid[p], joint, placement * offset, model.body_names[b])
+        pm.appendBodyToJoint(jid[b], inertia, pin.SE3.Identity())
+        in_joint[b] = pin.SE3.Identity()
+        order.append(b)
+    # pin orders q by joint creation = MBMAP body order; map tree coordinates onto it
+    coord_of_body = {b: int(model.coord[b]) for b in order}
+    perm = [coord_of_body[b] for b in order]          # pin q index i <- MBMAP tree coord perm[i]
+    return pm, jid, in_joint, np.array(perm)
+
+
+def cut_frames(pm, model, jid, in_joint):
+    """Add a frame on each side of every planar cut; returns [(frame a, frame b, R_W_I)]."""
+    frames = []
+    for info in model.modules:
+        for cut in info.structure.cuts:
+            if cut.kind != "planar":
+                raise NotImplementedError("the Pinocchio route handles planar cuts only")
+            ids = []
+            for body, point in ((cut.body_a, cut.point_a), (cut.body_b, cut.point_b)):
+                g = info.bodies[body]
+                ids.append(pm.addFrame(pin.Frame(f"{info.name}/{cut.name}/{len(ids)}", jid[g], 0,
+                                                 in_joint[g] * pin.SE3(np.eye(3), point),
+                                                 pin.FrameType.OP_FRAME)))
+            if info.input_body >= 0:
+                raise NotImplementedError("the Pinocchio route needs loops in modules on the base")
+            frames.append((ids[0], ids[1], model.base_rotation @ info.input_rotation))
+    return frames
+
+
+def closed_route(model, q, qd, qdd, q_start):
+    """Active efforts (N, n_active) of a robot whose closed modules sit on a still base, one
+    sample at a time in Pinocchio. q_start (n_tree,): tree coordinates of a pose near sample 0
+    in the wanted assembly mode (warm start)."""
+    pm, jid, in_joint, perm = to_pinocchio(model)
+    frames = cut_frames(pm, model, jid, in_joint)
+    pd = pm.createData()
+    nt = model.n_tree
+    na = model.n_active
+    act = [i for i in range(nt) if perm[i] < na]
+    pas = [i for i in range(nt) if perm[i] >= na]
+    WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    qt = np.asarray(q_start, float)[perm].copy()
+    tau = np.empty((len(q), na))
+
+    def closure(qt):
+        pin.forwardKinematics(pm, pd, qt)
+        pin.updateFramePlacements(pm, pd)
+        pin.computeJointJacobians(pm, pd, qt)
+        r, J = [], []
+        for fa, fb, R in frames:
+            E = R[:, [0, 2]].T                      # the module plane's x and z, in W
+            r.append(E @ (pd.oMf[fa].translation - pd.oMf[fb].translation))
+            J.append(E @ (pin.getFrameJacobian(pm, pd, fa, WORLD)[:3]
+                          - pin.getFrameJacobian(pm, pd, fb, WORLD)[:3]))
+        return np.concatenate(r), np.concatenate(J)
+
+    for k in range(len(q)):
+        qt[act] = q[k][perm[act]]
+        for _ in range(50):
+            r, J = closure(qt)
+            if np.abs(r).max() < 1e-13:
+                break
+            qt[pas] -= np.linalg.solve(J[:, pas], r)
+        G = -np.linalg.solve(J[:, pas], J[:, act])
+        v = np.zeros(nt)
+        v[act] = qd[k][perm[act]]
+        v[pas] = G @ v[act]
+        pin.forwardKinematics(pm, pd, qt, v, np.zeros(nt))
+        pin.updateFramePlacements(pm, pd)
+        bias = np.concatenate([R[:, [0, 2]].T @ (
+            pin.getFrameClassicalAcceleration(pm, pd, fa, WORLD).linear
+            - pin.getFrameClassicalAcceleration(pm, pd, fb, WORLD).linear) for fa, fb, R in frames])
+        a = np.zeros(nt)
+        a[act] = qdd[k][perm[act]]
+        a[pas] = G @ a[act] - np.linalg.solve(J[:, pas], bias)
+        tt = pin.rnea(pm, pd, qt, v, a)
+        tau[k, perm[act]] = tt[act] + G.T @ tt[pas]
+    return tau
