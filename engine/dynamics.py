@@ -94,15 +94,17 @@ def inverse_dynamics(model: Model, q, qd, qdd, base: BaseMotion | None = None, *
 
 def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=None,
                    reactions=True, velocities=False, warm=None, gravity=True,
-                   external=True) -> dict:
+                   external=True, strict=True) -> dict:
     """One chunk (n samples). Returns a dict of arrays, samples first:
     tau (n, n_active) rigid-body active efforts; tau_tree (n, n_tree); q_tree/qd_tree/qdd_tree
-    (n, n_tree); f_in, n_in (n, n_mod, 3) module input wrenches in each input frame; with
+    (n, n_tree); f_in, n_in (n, n_mod, 3) module input wrenches in each input frame; `valid`
+    (n,) the samples whose loops closed (all of them unless strict=False); with
     `reactions`, joint_force/joint_moment (n, nb, 3) on each body from its parent (joint frame,
     cut forces included) and the loop quantities of engine.loops; `motion` the tree motion."""
     n = q.shape[0]
     qa, qda, qdda = q.T, qd.T, qdd.T
-    closure = loops.solve_all(model, qa, qda, qdda, times=times, warm=warm) if model.has_loops else None
+    closure = (loops.solve_all(model, qa, qda, qdda, times=times, warm=warm, strict=strict)
+               if model.has_loops else None)
     if closure is None:
         qt, qdt, qddt = qa, qda, qdda
     else:
@@ -116,6 +118,7 @@ def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=N
     loads = backward(tree_model, motion, n, external=external, interfaces=full)
     tau_tree = loads.tau
     out = {"q_tree": qt.T, "qd_tree": qdt.T, "qdd_tree": qddt.T, "motion": motion,
+           "valid": closure.valid if closure is not None else np.ones(n, dtype=bool),
            "f_in": loads.f_in.transpose(2, 0, 1), "n_in": loads.n_in.transpose(2, 0, 1),
            "tau_tree": tau_tree.T}
     if closure is None:

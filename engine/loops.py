@@ -57,6 +57,7 @@ class ModuleClosure:
     iterations: int
     q: np.ndarray
     lam: np.ndarray | None = None
+    valid: np.ndarray | None = None   # (n,) bool: the sample closed and is not singular
 
 
 @dataclass
@@ -68,37 +69,46 @@ class Closure:
     qd_p: np.ndarray
     qdd_p: np.ndarray
     last: dict = field(default_factory=dict)   # module index -> last sample's q_p (warm start)
+    valid: np.ndarray | None = None            # (n,) bool: every module closed there
 
 
-def _newton(kernel, info, qa, qp, times, index=None):
+def _newton(kernel, info, qa, qp, times, index=None, strict=True):
     """Newton on the closure for all samples at once from guesses qp (n, m); qa (n, k).
     Returns the module coordinates (n, k + m) at the solution, the residual (m, n) and
-    Jacobian (m, k + m, n) there, and the iterations."""
+    Jacobian (m, k + m, n) there, the iterations, and a mask (n,) of the samples that closed.
+    strict: raise for a sample that cannot close (else it is only left out of the mask)."""
     tol = NEWTON_TOL * kernel.scale
     k = qa.shape[1]
+    failed = np.zeros(qa.shape[0], dtype=bool)
     for it in range(NEWTON_MAX_ITER + 1):
         q = np.concatenate([qa, qp], axis=1)
         res, jac = kernel.evaluate(q)
         err = np.abs(res).max(axis=0)
-        todo = ~(err <= tol)
-        if not todo.any():
-            return q, res, jac, it
-        if it == NEWTON_MAX_ITER or not np.all(np.isfinite(err)):
+        todo = ~(err <= tol) & ~failed
+        if not todo.any() or it == NEWTON_MAX_ITER:
             break
         inv, det = inverse(jac[:, k:][:, :, todo])
-        if not np.all(np.isfinite(inv)):
-            bad = np.nonzero(todo)[0][int(np.argmin(np.abs(det)))]
-            raise SingularityError(f"module '{info.name}': the loop's passive-joint Jacobian is "
-                                   f"singular at {_at(times, _idx(index, bad))}")
-        step = matvec(inv, res[:, todo]).T
+        singular = ~np.all(np.isfinite(inv), axis=(0, 1))
+        if singular.any():
+            if strict:
+                bad = np.nonzero(todo)[0][int(np.argmin(np.abs(det)))]
+                raise SingularityError(f"module '{info.name}': the loop's passive-joint "
+                                       f"Jacobian is singular at {_at(times, _idx(index, bad))}")
+            failed[np.nonzero(todo)[0][singular]] = True
+            todo = ~(err <= tol) & ~failed
+            inv = inv[:, :, ~singular]
+        step = np.nan_to_num(matvec(inv, res[:, todo]).T)
         shrink = np.maximum(1.0, np.abs(step).max(axis=1, keepdims=True) / NEWTON_STEP_LIMIT)
         qp = qp.copy()
         qp[todo] -= step / shrink
-    first = int(np.nonzero(todo)[0][0])
-    raise AssemblyError(
-        f"module '{info.name}': the loop cannot close at {_at(times, _idx(index, first))} "
-        f"(closure residual {err[first]:.3g} after {it} Newton iterations): links too short "
-        f"or the motion leaves the mechanism's range ({int(todo.sum())} sample(s) affected)")
+    closed = (err <= tol) & ~failed
+    if strict and not closed.all():
+        first = int(np.nonzero(~closed)[0][0])
+        raise AssemblyError(
+            f"module '{info.name}': the loop cannot close at {_at(times, _idx(index, first))} "
+            f"(closure residual {err[first]:.3g} after {it} Newton iterations): links too short "
+            f"or the motion leaves the mechanism's range ({int((~closed).sum())} sample(s) affected)")
+    return q, res, jac, it, closed
 
 
 def _predict(kernel, qa_from, qp_from, qa_to):
@@ -118,7 +128,7 @@ def _from_home(kernel, info, qa_home, qp_home, qa0, times, max_step=MARCH_STEP):
     for s in range(1, steps + 1):
         qa_s = (qa_home + (qa0 - qa_home) * s / steps)[None]
         guess = _predict(kernel, qa_prev, qp_prev, qa_s)
-        q_s, _, _, it = _newton(kernel, info, qa_s, guess, times, np.array([0]))
+        q_s, _, _, it, _ = _newton(kernel, info, qa_s, guess, times, np.array([0]))
         qa_prev, qp_prev = qa_s, q_s[:, qa_s.shape[1]:]
         iters = max(iters, it)
     return qp_prev, iters
@@ -133,7 +143,7 @@ def _continuation(kernel, info, qa, times, warm):
     n, k = qa.shape
     m = len(st.passive_joints)
     if warm is not None:
-        q0, _, _, iters = _newton(kernel, info, qa[:1], np.asarray(warm, float).reshape(1, m),
+        q0, _, _, iters, _ = _newton(kernel, info, qa[:1], np.asarray(warm, float).reshape(1, m),
                                   times, np.array([0]))
         qp0 = q0[:, k:]
     else:
@@ -148,7 +158,7 @@ def _continuation(kernel, info, qa, times, warm):
     for j in range(1, len(anchors)):
         a, b = anchors[j - 1], anchors[j]
         guess = _predict(kernel, qa[a:a + 1], qp_anchor[j - 1:j], qa[b:b + 1])
-        q_b, _, _, it = _newton(kernel, info, qa[b:b + 1], guess, times, np.array([b]))
+        q_b, _, _, it, _ = _newton(kernel, info, qa[b:b + 1], guess, times, np.array([b]))
         qp_anchor[j:j + 1] = q_b[:, k:]
         iters = max(iters, it)
     owner = np.searchsorted(anchors, np.arange(n), side="right") - 1
@@ -156,8 +166,11 @@ def _continuation(kernel, info, qa, times, warm):
     return guess, iters
 
 
-def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=None) -> ModuleClosure:
-    """Solve one closed-chain module; qa, qda, qdda (k, n) its active motion."""
+def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=None,
+                 strict=True) -> ModuleClosure:
+    """Solve one closed-chain module; qa, qda, qdda (k, n) its active motion. strict=False
+    flags samples that cannot close or are singular in `valid` instead of raising (their
+    values are then meaningless)."""
     info: ModuleInfo = model.modules[index]
     st = info.structure
     kernel = closure_kernel(st)
@@ -167,16 +180,19 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
         guess, iters = np.asarray(st.assembly_guess(qa_n), dtype=float).reshape(n, -1), 0
     else:
         guess, iters = _continuation(kernel, info, qa_n, times, warm)
-    q_mod, res, jac, it = _newton(kernel, info, qa_n, guess, times)
+    q_mod, res, jac, it, closed = _newton(kernel, info, qa_n, guess, times, strict=strict)
     qp = q_mod[:, k:]
     Jp = jac[:, k:]
     Jp_inv, _ = inverse(Jp)
     cond = condition_1norm(Jp, Jp_inv)
-    if not np.all(cond < COND_FAIL):
+    valid = closed & (cond < COND_FAIL)
+    if not strict:
+        Jp_inv[:, :, ~valid] = 0.0
+    elif not np.all(cond < COND_FAIL):
         i = int(np.nonzero(~(cond < COND_FAIL))[0][0])
         raise SingularityError(f"module '{info.name}': the mechanism is at a singular pose at "
                                f"{_at(times, i)} (passive-Jacobian condition number {cond[i]:.3g})")
-    if np.any(cond > COND_WARN):
+    if strict and np.any(cond > COND_WARN):
         i = int(np.argmax(cond))
         warnings.warn(f"module '{info.name}': close to a singular pose, condition number "
                       f"{cond[i]:.3g} at {_at(times, i)}", ConditioningWarning, stacklevel=4)
@@ -185,11 +201,13 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
     bias = kernel.bias(q_mod, np.concatenate([qda.T, qd_p.T], axis=1))
     qdd_p = matvec(G, qdda) - matvec(Jp_inv, bias)
     return ModuleClosure(index, info.name, info.active, info.passive, qp.T.copy(), qd_p, qdd_p,
-                         G, Jp_inv, np.abs(res).max(axis=0), cond, max(iters, it), q_mod)
+                         G, Jp_inv, np.abs(res).max(axis=0), cond, max(iters, it), q_mod,
+                         valid=valid)
 
 
-def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None) -> Closure:
-    """Every closed-chain module; qa, qda, qdda (n_active, n). warm: {module: q_p (m,)}."""
+def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None, strict=True) -> Closure:
+    """Every closed-chain module; qa, qda, qdda (n_active, n). warm: {module: q_p (m,)}.
+    strict=False: see solve_module; `Closure.valid` marks the samples where all closed."""
     n = qa.shape[1]
     q_p = np.zeros((model.n_passive, n))
     qd_p = np.zeros_like(q_p)
@@ -200,12 +218,15 @@ def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None) -> Closure:
             continue
         a = list(info.active)
         mc = solve_module(model, index, qa[a], qda[a], qdda[a], times=times,
-                          warm=(warm or {}).get(index))
+                          warm=(warm or {}).get(index), strict=strict)
         rows = [i - model.n_active for i in info.passive]
         q_p[rows], qd_p[rows], qdd_p[rows] = mc.q_p, mc.qd_p, mc.qdd_p
         mods.append(mc)
         last[index] = mc.q_p[:, -1].copy()
-    return Closure(mods, q_p, qd_p, qdd_p, last)
+    valid = np.ones(n, dtype=bool)
+    for mc in mods:
+        valid &= mc.valid
+    return Closure(mods, q_p, qd_p, qdd_p, last, valid)
 
 
 def cut_loads(closure: Closure, tau_tree: np.ndarray) -> None:
