@@ -90,10 +90,6 @@ def _newton(kernel, info, qa, qp, times, index=None, strict=True):
         inv, det = inverse(jac[:, k:][:, :, todo])
         singular = ~np.all(np.isfinite(inv), axis=(0, 1))
         if singular.any():
-            if strict:
-                bad = np.nonzero(todo)[0][int(np.argmin(np.abs(det)))]
-                raise SingularityError(f"module '{info.name}': the loop's passive-joint "
-                                       f"Jacobian is singular at {_at(times, _idx(index, bad))}")
             failed[np.nonzero(todo)[0][singular]] = True
             todo = ~(err <= tol) & ~failed
             inv = inv[:, :, ~singular]
@@ -104,6 +100,9 @@ def _newton(kernel, info, qa, qp, times, index=None, strict=True):
     closed = (err <= tol) & ~failed
     if strict and not closed.all():
         first = int(np.nonzero(~closed)[0][0])
+        if err[first] <= 1e-6 * kernel.scale:      # closed, but Newton met a singular Jacobian
+            raise SingularityError(f"module '{info.name}': the loop's passive-joint Jacobian is "
+                                   f"singular at {_at(times, _idx(index, first))}")
         raise AssemblyError(
             f"module '{info.name}': the loop cannot close at {_at(times, _idx(index, first))} "
             f"(closure residual {err[first]:.3g} after {it} Newton iterations): links too short "

@@ -39,8 +39,10 @@ def _scalar(name, x, *, positive=True) -> float:
     return v
 
 
-def _vector(name, x, n=None, *, scalar_ok=False, bound=None, per="joint") -> np.ndarray:
-    """(n,) array, finite; bound '> 0' or '>= 0' checked per element. per: 'joint' or 'sample'."""
+def _vector(name, x, n=None, *, scalar_ok=False, bound=None, per="joint",
+            infinite_ok=False) -> np.ndarray:
+    """(n,) array, finite (or ±inf with infinite_ok: no limit); bound '> 0' or '>= 0' checked
+    per element. per: 'joint' or 'sample'."""
     a = _floats(name, x)
     scalar = scalar_ok and a.ndim == 0 and n is not None
     if scalar:
@@ -49,7 +51,7 @@ def _vector(name, x, n=None, *, scalar_ok=False, bound=None, per="joint") -> np.
         want = f"({n},)" if n is not None else ("(N,)" if per == "sample" else "(n,) with n >= 1")
         raise TrajectoryError(f"{name} must be {'a scalar or ' if scalar_ok else ''}"
                               f"shaped {want}, got shape {a.shape}")
-    bad, what = ~np.isfinite(a), "finite"
+    bad, what = (np.isnan(a) if infinite_ok else ~np.isfinite(a)), "finite"
     if bound is not None and not bad.any():
         bad, what = (a <= 0 if bound == "> 0" else a < 0), bound
     if bad.any():
@@ -264,7 +266,7 @@ def check_limits(traj, *, lower=None, upper=None, v_max=None, a_max=None, joint_
     """Raise TrajectoryError at the first (earliest) sample leaving a limit; else return None.
 
     lower, upper [rad or m], v_max [../s], a_max [../s^2]: each (n,) or None (not checked);
-    v_max, a_max > 0. joint_names: n strings used in messages (else "joint k", 1-based).
+    v_max, a_max > 0; an infinite entry means that joint has no such limit. joint_names: n strings used in messages (else "joint k", 1-based).
     joint_units: n strings for messages, e.g. "rad" or "m" (default "rad" for all).
     A slack of 1e-9 * max(|limit|, 1) avoids false alarms at exact limits.
     """
@@ -280,8 +282,10 @@ def check_limits(traj, *, lower=None, upper=None, v_max=None, a_max=None, joint_
     checks = {}    # key -> (values (N, n), limit (n,), violated (N, n), message template)
     for key, lim, vals, msg in specs:
         if lim is not None:
-            lim = _vector(key, lim, n, bound="> 0" if key in ("v_max", "a_max") else None)
-            slack = _SLACK * np.maximum(np.abs(lim), 1.0)
+            lim = _vector(key, lim, n, bound="> 0" if key in ("v_max", "a_max") else None,
+                          infinite_ok=True)
+            with np.errstate(invalid="ignore"):
+                slack = _SLACK * np.maximum(np.abs(lim), 1.0)
             x = vals if key in ("lower", "upper") else np.abs(vals)
             checks[key] = (vals, lim, x < lim - slack if key == "lower" else x > lim + slack, msg)
     if "lower" in checks and "upper" in checks:
