@@ -1,0 +1,6 @@
+"""`python -m projects` runs the mbmap command line."""
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,286 @@
+"""The `mbmap` command line: new, run, info, export, import-csv, gui.
+
+Exit codes: 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable file, bad
+arguments), with one line on stderr naming what is wrong and where; 1 internal failure (a bug:
+the traceback is printed); 3 the desktop app is not available; 130 interrupted. A failed
+command leaves every existing file as it was.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import sys
+import traceback
+import warnings
+
+from engine.errors import MBMAPError, ProjectFileError
+
+EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+
+
+class _ArgError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):          # one line instead of usage + message + exit
+        raise _ArgError(f"{self.prog}: {message} (see '{self.prog} --help')")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="mbmap", description="MBMAP, the Module Based Manipulator Analysis Package: "
+                "project files, headless runs and exports.")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    s = sub.add_parser("new", help="create a project file with a default trajectory")
+    s.add_argument("out", metavar="OUT.h5")
+    src = s.add_mutually_exclusive_group(required=True)
+    src.add_argument("--modules", metavar="SEQ", help='module numbers or names, e.g. "2 8 5"')
+    src.add_argument("--robot", metavar="ROBOT.json", help="a robot description (JSON)")
+    src.add_argument("--example", metavar="NAME",
+                     help="an example robot (t3_776, puma560, scara, five_bar_arm)")
+    s.add_argument("--name", help="the robot's name")
+    s.add_argument("--force", action="store_true", help="overwrite OUT.h5 if it exists")
+    s.add_argument("--run", action="store_true", help="compute the default trajectory's results too")
+    s.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
+    s.set_defaults(func=_cmd_new)
+
+    s = sub.add_parser("run", help="compute every (or one) trajectory's results into the project")
+    s.add_argument("project", metavar="PROJECT")
+    s.add_argument("--trajectory", "-t", action="append", metavar="NAME",
+                   help="only this trajectory (may be repeated)")
+    s.add_argument("--jacobian", action="store_true", help="also store the tool Jacobian")
+    s.add_argument("--quiet", "-q", action="store_true", help="no progress bar, no summary")
+    s.set_defaults(func=_cmd_run)
+
+    s = sub.add_parser("info", help="robot, trajectories, results and whether they are stale")
+    s.add_argument("project", metavar="PROJECT")
+    s.set_defaults(func=_cmd_info)
+
+    s = sub.add_parser("export", help="results to CSV or HDF5, robot to JSON")
+    s.add_argument("project", metavar="PROJECT")
+    dst = s.add_mutually_exclusive_group(required=True)
+    dst.add_argument("--csv", metavar="OUT.csv", help="one result as CSV")
+    dst.add_argument("--h5", metavar="OUT.h5", help="results only, as a standalone HDF5 file")
+    dst.add_argument("--robot-json", metavar="OUT.json", help="the robot description")
+    s.add_argument("--result", "-r", metavar="NAME",
+                   help="which result (default: 'default' or the only one)")
+    s.add_argument("--fields", metavar="A,B,...", help="CSV: only these arrays (time is always first)")
+    s.set_defaults(func=_cmd_export)
+
+    s = sub.add_parser("import-csv", help="add a trajectory from a CSV of sampled joint positions")
+    s.add_argument("project", metavar="PROJECT")
+    s.add_argument("csv", metavar="SAMPLES.csv")
+    s.add_argument("--name", default=None, help="trajectory name (default: the CSV file's stem)")
+    s.add_argument("--force", action="store_true", help="replace a trajectory of that name")
+    s.set_defaults(func=_cmd_import_csv)
+
+    s = sub.add_parser("gui", help="open the desktop app")
+    s.add_argument("project", nargs="?", metavar="PROJECT")
+    s.add_argument("--screenshot", metavar="OUT.png", help="render the window to OUT.png and exit")
+    s.set_defaults(func=_cmd_gui)
+    return p
+
+
+def _out(args, text: str) -> None:
+    if not getattr(args, "quiet", False):
+        print(text)
+
+
+# ---------------------------------------------------------------- commands
+def _robot_from(args):
+    from module_library.catalog import EXAMPLES
+    from module_library.robot import RobotSpec
+
+    from . import robot_json
+    if args.modules is not None:
+        try:
+            return RobotSpec.from_sequence(args.modules), f"--modules {args.modules!r}"
+        except MBMAPError as exc:
+            raise type(exc)(f"--modules {args.modules!r}: {exc}") from None
+    if args.robot is not None:
+        return robot_json.load(args.robot), args.robot
+    if args.example not in EXAMPLES:
+        raise ProjectFileError(f"--example: no example robot {args.example!r} "
+                               f"(examples: {', '.join(EXAMPLES)})")
+    return EXAMPLES[args.example](), f"example {args.example}"
+
+
+def _cmd_new(args) -> int:
+    from .h5file import save_project
+    from .project import Project
+    from .runner import check_assembly, run_project
+    if os.path.exists(args.out) and not args.force:
+        raise ProjectFileError(f"{args.out}: already exists (use --force to overwrite it)")
+    robot, source = _robot_from(args)
+    if args.name:
+        robot = dataclasses.replace(robot, name=args.name)
+    try:
+        project = Project.new(robot)
+        check_assembly(robot.build(), project.trajectories["default"])
+    except ProjectFileError:
+        raise
+    except MBMAPError as exc:
+        raise type(exc)(f"{source}: {exc}") from None
+    save_project(project, args.out)
+    spec = project.trajectories["default"]
+    _out(args, f"{args.out}: new project, robot '{robot.name}' ({len(robot.modules)} modules), "
+               f"trajectory 'default' ({spec.kind}, {spec.params['duration']:g} s at {spec.rate:g} Hz)")
+    if args.run:
+        infos = run_project(args.out, ["default"])
+        _out(args, f"{args.out}: computed 'default' ({infos['default'].n_samples} samples)")
+    return EXIT_OK
+
+
+def _cmd_run(args) -> int:
+    from .progress import ProgressBar
+    from .runner import run_project
+    bar = ProgressBar(sys.stderr, enabled=False if args.quiet else None)
+    try:
+        infos = run_project(args.project, args.trajectory, progress=bar, jacobian=args.jacobian)
+    finally:
+        bar.close()
+    for name, info in infos.items():
+        _out(args, f"{args.project}: '{name}': {info.n_samples} samples in {info.seconds:.2f} s")
+    return EXIT_OK
+
+
+def _cmd_info(args) -> int:
+    from .info import describe
+    text, problem = describe(args.project)
+    print(text)
+    if problem:
+        raise problem
+    return EXIT_OK
+
+
+def _pick_result(project, wanted):
+    if wanted is not None:
+        if wanted not in project.results:
+            raise ProjectFileError(f"{project.path}: no result named {wanted!r} (results: "
+                                   f"{', '.join(repr(n) for n in project.results) or 'none'})")
+        return wanted
+    if not project.results:
+        raise ProjectFileError(f"{project.path}: no results yet (run 'mbmap run {project.path}' first)")
+    if "default" in project.results or len(project.results) == 1:
+        return "default" if "default" in project.results else next(iter(project.results))
+    raise ProjectFileError(f"{project.path}: several results ({', '.join(project.results)}): "
+                           "choose one with --result")
+
+
+def _same_file(a, b) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def _cmd_export(args) -> int:
+    from . import csv_io, h5file, robot_json
+    out = args.csv or args.h5 or args.robot_json
+    if _same_file(out, args.project):
+        raise ProjectFileError(f"{out}: is the project file itself; choose another output file")
+    project = h5file.load_project(args.project)
+    if args.robot_json:
+        robot_json.save(project.robot, out)
+        _out(args, f"{out}: robot description '{project.robot.name}'")
+    elif args.h5:
+        names = h5file.export_results(args.project, out, None if args.result is None else [args.result])
+        _out(args, f"{out}: results {', '.join(names)}")
+    else:
+        name = _pick_result(project, args.result)
+        fields = None if not args.fields else [f.strip() for f in args.fields.split(",") if f.strip()]
+        headers = csv_io.export_result_csv(args.project, name, out, fields)
+        _out(args, f"{out}: result '{name}', {project.results[name].n_samples} rows, "
+                   f"{len(headers)} columns")
+    return EXIT_OK
+
+
+def _cmd_import_csv(args) -> int:
+    from .csv_io import import_trajectory_csv
+    from .h5file import load_project, save_project
+    from .project import check_name
+    project = load_project(args.project)
+    name = check_name(args.name or os.path.splitext(os.path.basename(args.csv))[0])
+    if name in project.trajectories and not args.force:
+        raise ProjectFileError(f"{args.project}: already has a trajectory {name!r} "
+                               "(use --force to replace it)")
+    try:
+        model = project.robot.build()
+    except MBMAPError as exc:
+        raise type(exc)(f"{args.project}: {exc}") from None
+    spec = import_trajectory_csv(args.csv, model.active_names)
+    try:
+        traj = spec.generate(model, name)
+    except MBMAPError as exc:
+        raise type(exc)(f"{args.csv}: {exc}") from None
+    project.add_trajectory(name, spec)
+    save_project(project, args.project)
+    print(f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
+          f"{traj.duration:g} s)")
+    return EXIT_OK
+
+
+def _cmd_gui(args) -> int:
+    if args.project is not None and not os.path.exists(args.project):
+        raise ProjectFileError(f"{args.project}: no such file")
+    try:
+        import app.main as app_main
+    except ImportError as exc:
+        print(f"mbmap gui: the desktop app is not available ({exc}); install MBMAP with its GUI "
+              "dependencies (PySide6, pyqtgraph)", file=sys.stderr)
+        return EXIT_NO_GUI
+    run_gui = getattr(app_main, "run_gui", None)
+    if run_gui is None:
+        print("mbmap gui: the desktop app has no run_gui() yet", file=sys.stderr)
+        return EXIT_NO_GUI
+    return int(run_gui(args.project, screenshot=args.screenshot) or 0)
+
+
+# ---------------------------------------------------------------- entry point
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"mbmap: warning: {_one_line(message)}", file=sys.stderr)
+
+
+def main(argv=None) -> int:
+    """Run the command line with `argv` (default sys.argv[1:]); returns the exit code."""
+    try:
+        args, extra = _parser().parse_known_args(argv)
+        if extra:
+            raise _ArgError(f"mbmap {args.command}: unrecognized arguments: {' '.join(extra)} "
+                            f"(see 'mbmap {args.command} --help')")
+    except _ArgError as exc:
+        print(_one_line(exc), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except SystemExit as exc:                  # --help, --version
+        return exc.code if isinstance(exc.code, int) else EXIT_OK
+    where = f"mbmap {args.command}"
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        warnings.showwarning = _show_warning
+        try:
+            return args.func(args)
+        except MBMAPError as exc:
+            print(f"{where}: error: {_one_line(exc)}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except OSError as exc:                 # a file problem no layer translated
+            name = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+            print(f"{where}: error: {name}{exc.strerror or _one_line(exc)}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except KeyboardInterrupt:
+            print(f"{where}: interrupted; existing files are unchanged", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        except Exception as exc:               # a bug: say so, with the traceback
+            traceback.print_exc()
+            print(f"{where}: internal error (please report): {type(exc).__name__}: {_one_line(exc)}",
+                  file=sys.stderr)
+            return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,305 @@
+"""The MBMAP project file (HDF5), format "mbmap-project" version 1 (docs/file-format.md).
+
+    /                         attrs: format, format_version, mbmap_version, units = "SI", created_by
+    /robot                    UTF-8 string: the robot description JSON (projects.robot_json);
+                              attr sha256 of the text
+    /trajectories/<name>      attrs: kind, spec (JSON of TrajectorySpec.to_json()), sha256;
+                              kind "samples": datasets t (N,), q (N, n) [, qd, qdd]
+    /results/<name>           one group per result (projects.h5results)
+
+Files are written with HDF5 1.8 object formats (libver v108: checksummed metadata, readable by
+any HDF5 >= 1.8, h5py, MATLAB, pandas via h5py). Every save is atomic (projects.atomic). Reading
+never uses pickle or eval; every problem is a ProjectFileError naming the file and the object.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from contextlib import contextmanager
+
+import h5py
+import numpy as np
+
+from engine.errors import MBMAPError, ProjectFileError
+from engine.evaluate import Result
+
+from . import robot_json
+from .atomic import atomic_path, describe_os_error
+from .h5results import read_group, read_info, write_result
+from .project import Project, check_name
+from .trajectory_spec import KINDS, TrajectorySpec
+from .version import MBMAP_VERSION
+
+FORMAT = "mbmap-project"
+RESULTS_FORMAT = "mbmap-results"        # `mbmap export --h5`: results only
+FORMAT_VERSION = 1
+LIBVER = ("v108", "v108")
+_STR = h5py.string_dtype("utf-8")
+_SPEC_KEYS = {"kind", "params", "rate", "n_samples"}
+
+
+def _sha(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+# ---------------------------------------------------------------- opening and checking
+def open_h5(path, what: str = "project file") -> h5py.File:
+    """An HDF5 file opened read-only; ProjectFileError for a missing, unreadable or non-HDF5 file."""
+    path = os.fspath(path)
+    if os.path.isdir(path):
+        raise ProjectFileError(f"{path}: is a directory, not a {what}")
+    if not os.path.exists(path):
+        raise ProjectFileError(f"{path}: no such file")
+    if os.path.getsize(path) == 0:
+        raise ProjectFileError(f"{path}: the file is empty, not a {what}")
+    try:
+        return h5py.File(path, "r")
+    except OSError as exc:
+        text = str(exc)
+        if "truncated" in text:
+            why = "the file is truncated (incomplete copy or interrupted download?)"
+        elif "signature" in text:
+            why = "not an HDF5 file"
+        elif "ermission" in text or getattr(exc, "errno", None) is not None:
+            why = describe_os_error(exc)
+        else:
+            why = f"damaged or not an HDF5 file ({text.split('(')[-1].rstrip(')')})"
+        raise ProjectFileError(f"{path}: cannot open as a {what}: {why}") from None
+
+
+@contextmanager
+def open_file(path, what: str = "project file"):
+    """open_h5 as a context for reading: h5py errors inside the block (damaged objects) become
+    ProjectFileError naming the file."""
+    f = open_h5(path, what)
+    try:
+        yield f
+    except (KeyError, OSError, ValueError, TypeError, RuntimeError) as exc:
+        raise ProjectFileError(f"{os.fspath(path)}: damaged {what}: "
+                               f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
+    finally:
+        f.close()
+
+
+def check_format(f: h5py.File, path, expect=FORMAT) -> int:
+    """The format version of an open file, after checking its format name."""
+    fmt = f.attrs.get("format")
+    if fmt is None:
+        raise ProjectFileError(f"{path}: not an MBMAP file (HDF5 without a 'format' attribute on /)")
+    fmt = fmt.decode() if isinstance(fmt, bytes) else str(fmt)
+    if fmt != expect:
+        hint = (" (a results export: open the project it came from)" if fmt == RESULTS_FORMAT else "")
+        raise ProjectFileError(f"{path}: format is '{fmt}', expected '{expect}'{hint}")
+    v = f.attrs.get("format_version")
+    if not isinstance(v, (int, np.integer)):
+        raise ProjectFileError(f"{path}: attribute 'format_version' must be an integer, got {v!r}")
+    if v > FORMAT_VERSION:
+        raise ProjectFileError(f"{path}: format version {int(v)} is newer than this MBMAP "
+                               f"({MBMAP_VERSION}) reads (up to {FORMAT_VERSION}): upgrade MBMAP")
+    if int(v) not in _READERS:
+        raise ProjectFileError(f"{path}: format version {int(v)} is older than any this MBMAP reads "
+                               f"({min(_READERS)} to {FORMAT_VERSION}); no migration exists")
+    return int(v)
+
+
+def _member(parent, key, path, kind=h5py.Group):
+    if key not in parent or not isinstance(parent[key], kind):
+        what = "group" if kind is h5py.Group else "dataset"
+        raise ProjectFileError(f"{path}: missing {what} '{parent.name.rstrip('/')}/{key}' "
+                               "(damaged or not a complete MBMAP project)")
+    return parent[key]
+
+
+# ---------------------------------------------------------------- reading
+def _read_robot(f, path):
+    d = _member(f, "robot", path, h5py.Dataset)
+    try:
+        text = d.asstr()[()]
+    except (TypeError, ValueError, OSError, UnicodeDecodeError):
+        raise ProjectFileError(f"{path}:/robot: not a UTF-8 text dataset (damaged file)") from None
+    if d.attrs.get("sha256") != _sha(text):
+        raise ProjectFileError(f"{path}:/robot: checksum mismatch: the robot description is damaged")
+    return robot_json.loads(text, f"{path}:/robot")
+
+
+def _read_trajectory(g, where) -> TrajectorySpec:
+    text = g.attrs.get("spec")
+    if not isinstance(text, str):
+        raise ProjectFileError(f"{where}: missing attribute 'spec'")
+    if g.attrs.get("sha256") != _sha(text):
+        raise ProjectFileError(f"{where}: checksum mismatch: the trajectory spec is damaged")
+    try:
+        d = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ProjectFileError(f"{where}: spec is not valid JSON ({exc.msg})") from None
+    if not isinstance(d, dict) or set(d) - _SPEC_KEYS:
+        raise ProjectFileError(f"{where}: spec has unknown keys {sorted(set(d) - _SPEC_KEYS)}"
+                               if isinstance(d, dict) else f"{where}: spec is not a JSON object")
+    params = d.get("params", {})
+    if d.get("kind") == "samples":
+        params = {}
+        for k in KINDS["samples"][0] + KINDS["samples"][1]:
+            if k in g:
+                params[k] = g[k][()]
+    try:
+        return TrajectorySpec(d.get("kind"), params, d.get("rate"), d.get("n_samples"))
+    except MBMAPError as exc:
+        raise ProjectFileError(f"{where}: {exc}") from None
+
+
+def _read_v1(f, path) -> Project:
+    robot = _read_robot(f, path)
+    trajs = {name: _read_trajectory(g, f"{path}:/trajectories/{name}")
+             for name, g in _member(f, "trajectories", path).items()}
+    results = {name: read_info(g, f"{path}:/results/{name}")
+               for name, g in _member(f, "results", path).items()}
+    return Project(robot, trajs, results, path)
+
+
+# format version -> reader returning a current Project (older versions are migrated on read)
+_READERS = {1: _read_v1}
+
+
+def load_project(path) -> Project:
+    """The Project stored in `path` (robot, trajectory specs, result metadata)."""
+    path = os.fspath(path)
+    with open_file(path) as f:
+        return _READERS[check_format(f, path)](f, path)
+
+
+def read_result(path, name, fields=None) -> Result:
+    """Result `name` of the project file `path` as an engine Result (all stored arrays, or the
+    names in `fields`)."""
+    path = os.fspath(path)
+    with open_file(path) as f:
+        check_format(f, path)
+        res = _member(f, "results", path)
+        if name not in res:
+            raise ProjectFileError(f"{path}: no result named {name!r} (results: "
+                                   f"{', '.join(repr(n) for n in res) or 'none; run the project first'})")
+        return read_group(res[name], f"{path}:/results/{name}", fields)
+
+
+# ---------------------------------------------------------------- writing
+def write_root(f, fmt=FORMAT):
+    f.attrs.update({"format": fmt, "format_version": np.int64(FORMAT_VERSION),
+                    "mbmap_version": MBMAP_VERSION, "units": "SI",
+                    "created_by": f"MBMAP {MBMAP_VERSION} (h5py {h5py.__version__}, "
+                                  f"HDF5 {h5py.version.hdf5_version})"})
+
+
+def write_robot(f, robot):
+    text = robot_json.dumps(robot)
+    d = f.create_dataset("robot", data=text, dtype=_STR)
+    d.attrs["sha256"] = _sha(text)
+    d.attrs["description"] = "robot description, JSON format mbmap-robot (SI units)"
+
+
+def write_structure(f: h5py.File, project: Project) -> None:
+    """Root attributes, robot and trajectories of `project`, and an empty /results group."""
+    write_root(f)
+    write_robot(f, project.robot)
+    tg = f.create_group("trajectories", track_order=True)
+    for name, spec in project.trajectories.items():
+        check_name(name)
+        if not isinstance(spec, TrajectorySpec):
+            raise ProjectFileError(f"trajectory {name!r}: expected a TrajectorySpec, "
+                                   f"got {type(spec).__name__}")
+        g = tg.create_group(name)
+        text = json.dumps(spec.to_json(), sort_keys=True, allow_nan=False)
+        g.attrs.update({"kind": spec.kind, "spec": text, "sha256": _sha(text)})
+        if spec.kind == "samples":
+            for k, a in spec.params.items():
+                opts = {"compression": "gzip", "shuffle": True} if a.size else {}
+                g.create_dataset(k, data=a, **opts)
+    f.create_group("results", track_order=True)
+
+
+@contextmanager
+def rewrite(project: Project, path, *, keep=(), source=None):
+    """Atomically (re)write the project file `path`: yields the open temporary h5py.File with
+    the structure written and the results `keep` copied (as stored) from `source`. On normal
+    exit the file is closed and replaces `path`; if `source` is `path` and it changed on disk
+    meanwhile, nothing is replaced (ProjectFileError)."""
+    path = os.fspath(path)
+    keep = list(keep)
+    src = os.fspath(source) if source is not None else None
+    if keep and (src is None or not os.path.exists(src)):
+        raise ProjectFileError(f"{path}: cannot keep results {keep}: the project has no file "
+                               "to copy them from")
+    same = src is not None and os.path.abspath(src) == os.path.abspath(path)
+    stamp = _stamp(src) if same else None
+    with atomic_path(path, "project file") as tmp:
+        with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
+            write_structure(f, project)
+            if keep:
+                s = open_h5(src)
+                try:
+                    check_format(s, src)
+                    res = _member(s, "results", src)
+                    for name in keep:
+                        if name not in res:
+                            raise ProjectFileError(f"{src}: no result named {name!r} to keep")
+                        s.copy(res[name], f["results"], name)
+                finally:
+                    s.close()
+            yield f
+        if same and _stamp(src) != stamp:
+            raise ProjectFileError(f"{src}: changed on disk by another program meanwhile; "
+                                   f"not overwritten (the other program's version is kept)")
+
+
+def _stamp(path):
+    try:
+        st = os.stat(path)
+        return st.st_ino, st.st_size, st.st_mtime_ns
+    except (OSError, TypeError):
+        return None
+
+
+def save_project(project: Project, path, *, results: dict | None = None) -> None:
+    """Write `project` to `path` atomically. Stored results listed in project.results are
+    carried over from the file project.path (dropped if that file no longer exists);
+    `results` (name -> engine Result, optional) adds in-memory results, fingerprinted with the
+    project's current inputs. On success project.path = path and project.results is updated."""
+    path = os.fspath(path)
+    results = dict(results or {})
+    source_ok = project.path is not None and os.path.exists(project.path)
+    # the source file gone: so are its results
+    keep = [n for n in project.results if n not in results] if source_ok else []
+    model = None
+    for name in results:
+        if name not in project.trajectories:
+            raise ProjectFileError(project.missing_message(name))
+        model = model or project.robot.build()
+    infos = {}
+    with rewrite(project, path, keep=keep, source=project.path) as f:
+        for name, result in results.items():
+            infos[name] = write_result(f["results"], name, result, model,
+                                       fingerprint=project.fingerprint(name))
+    project.results = {**{n: project.results[n] for n in keep}, **infos}
+    project.path = path
+
+
+def export_results(project_path, out, names=None) -> list:
+    """A standalone results-only HDF5 file (format "mbmap-results": /robot and /results/<name>
+    exactly as in the project) with the results `names` (default all); returns the names."""
+    project_path = os.fspath(project_path)
+    project = load_project(project_path)
+    names = list(project.results) if names is None else list(names)
+    for n in names:
+        if n not in project.results:
+            raise ProjectFileError(f"{project_path}: no result named {n!r} (results: "
+                                   f"{', '.join(repr(r) for r in project.results) or 'none'})")
+    if not names:
+        raise ProjectFileError(f"{project_path}: no results to export; run the project first")
+    with atomic_path(out, "results file") as tmp:
+        with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f, open_h5(project_path) as s:
+            write_root(f, RESULTS_FORMAT)
+            f.attrs["source"] = os.path.abspath(project_path)
+            write_robot(f, project.robot)
+            g = f.create_group("results", track_order=True)
+            for n in names:
+                s.copy(s["results"][n], g, n)
+    return names

@@ -1,0 +1,79 @@
+"""A text description of a project file for `mbmap info`: robot, joints, trajectories,
+results and whether each result is current or stale."""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from engine.errors import MBMAPError
+from engine.evaluate import joint_units
+
+from .h5file import load_project
+from .project import Project
+from .trajectory_spec import TrajectorySpec
+from .version import MBMAP_VERSION
+
+
+def _spec_line(spec: TrajectorySpec) -> str:
+    p = spec.params
+    if spec.kind == "samples":
+        t = p["t"]
+        given = "+".join(k for k in ("qd", "qdd") if k in p)
+        return (f"samples, {t.shape[0]} samples over {t[-1] - t[0]:g} s"
+                + (f" ({given} given)" if given else " (qd, qdd by differentiation)"))
+    if spec.kind == "spline":
+        dur = f"{p['times'][-1] - p['times'][0]:g} s, {len(p['times'])} waypoints"
+    elif "duration" in p:
+        dur = f"{p['duration']:g} s"
+    else:
+        dur = "duration from the limits"
+    rate = f"at {spec.rate:g} Hz" if spec.rate is not None else f"{spec.n_samples} samples"
+    return f"{spec.kind}, {dur}, {rate}"
+
+
+def _joint_lines(project: Project):
+    model = project.robot.build()
+    units = joint_units(model)
+    lo, up = model.coord_lower, model.coord_upper
+    lines = [f"  active joints ({model.n_active}):"]
+    for k, name in enumerate(model.active_names):
+        u = units[k]
+        f = (lambda x: f"{np.degrees(x):.1f}°") if u == "rad" else (lambda x: f"{x:g} m")
+        lim = f"[{f(lo[k])}, {f(up[k])}]" if np.isfinite(lo[k]) and np.isfinite(up[k]) else "[unlimited]"
+        lines.append(f"    {k + 1}. {name} {lim}")
+    if model.n_passive:
+        passive = ", ".join(model.coord_names[model.n_active:])
+        lines.append(f"  passive joints ({model.n_passive}): {passive}")
+    return lines
+
+
+def describe(path) -> tuple[str, MBMAPError | None]:
+    """(text, problem): problem is the MBMAPError of a robot that does not build, else None."""
+    path = os.fspath(path)
+    project = load_project(path)
+    r = project.robot
+    lines = [f"{path}: MBMAP project",
+             f"robot '{r.name}': {len(r.modules)} module(s): "
+             + ", ".join(f"{k + 1} {m.type}" for k, m in enumerate(r.modules))]
+    problem = None
+    try:
+        lines += _joint_lines(project)
+    except MBMAPError as exc:
+        problem = type(exc)(f"{path}: the robot does not build: {exc}")
+        lines.append(f"  the robot does not build: {exc}")
+    lines.append(f"trajectories ({len(project.trajectories)}):")
+    for name, spec in project.trajectories.items():
+        lines.append(f"  {name}: {_spec_line(spec)}")
+    lines.append(f"results ({len(project.results)}):")
+    for name, info in project.results.items():
+        status = project.status(name)
+        why = {"current": "current", "stale": "STALE (robot or trajectory changed since; re-run)",
+               "orphan": "STALE (its trajectory was removed)"}[status]
+        version = "" if info.mbmap_version == MBMAP_VERSION else f", computed by MBMAP {info.mbmap_version}"
+        lines.append(f"  {name}: {info.n_samples} samples, {len(info.fields)} arrays, {why}"
+                     f"{version}, {info.created}")
+    if not project.results:
+        lines.append(f"  none (compute them with: mbmap run {path})")
+    return "\n".join(lines), problem
+

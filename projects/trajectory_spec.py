@@ -1,0 +1,212 @@
+"""Trajectory specifications: what a project stores for a trajectory (generator kind and its
+parameters), not the samples. `TrajectorySpec.generate(model)` makes the engine Trajectory and
+checks it against the model's joint limits.
+
+Kinds and their `params` (SI: rad or m per active joint, s, Hz; "(n,)" = one per active joint,
+"scalar | (n,)" = one for all or one per joint), mirroring engine.trajectory:
+
+    quintic      q0 (n,), q1 (n,), duration                          rest-to-rest quintic
+    trapezoidal  q0 (n,), q1 (n,), v_max scalar|(n,), a_max scalar|(n,)
+    spline       times (K,), waypoints (K, n)                         clamped cubic spline
+    sinusoid     q0 (n,), amplitude scalar|(n,), frequency scalar|(n,) [Hz], duration,
+                 phase scalar|(n,) (optional, default 0)
+    samples      t (N,), q (N, n), qd (N, n) (optional), qdd (N, n) (optional)
+
+Every kind but "samples" needs exactly one of `rate` [Hz] and `n_samples`; "samples" takes
+neither. Parameters of "samples" are stored as read-only float64 arrays (datasets in the
+project file); all others as JSON-able lists and floats.
+"""
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine import trajectory as tr
+from engine.errors import TrajectoryError
+from engine.evaluate import joint_units
+from engine.model import Model
+
+KINDS = {
+    "quintic": (("q0", "q1", "duration"), ()),
+    "trapezoidal": (("q0", "q1", "v_max", "a_max"), ()),
+    "spline": (("times", "waypoints"), ()),
+    "sinusoid": (("q0", "amplitude", "frequency", "duration"), ("phase",)),
+    "samples": (("t", "q"), ("qd", "qdd")),
+}
+_GENERATORS = {"quintic": tr.quintic, "trapezoidal": tr.trapezoidal, "spline": tr.spline,
+               "sinusoid": tr.sinusoid}
+_SCALARS = {"duration"}                 # params that must be a single number
+
+
+def _jsonable(value, where):
+    """float, or (nested) list of floats, from a number / sequence / array."""
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TrajectoryError(f"{where} must be a number or a list of numbers, got {value!r}") from None
+    if a.dtype == object:
+        raise TrajectoryError(f"{where} must be a number or a list of numbers, got {value!r}")
+    if not np.all(np.isfinite(a)):
+        raise TrajectoryError(f"{where} must be finite, got {a.tolist()}")
+    return (a + 0.0).tolist()
+
+
+def _array_sha(a: np.ndarray) -> str:
+    """sha256 of the float64 C-order bytes (-0.0 counted as 0.0)."""
+    return hashlib.sha256(np.ascontiguousarray(a + 0.0).tobytes()).hexdigest()
+
+
+@dataclass(frozen=True, eq=False)
+class TrajectorySpec:
+    """A stored trajectory: generator `kind`, its `params` (SI), and `rate` [Hz] or `n_samples`.
+
+    Equality and hashing go by the canonical form (see `canonical()`)."""
+
+    kind: str
+    params: dict = field(default_factory=dict)
+    rate: float | None = None
+    n_samples: int | None = None
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise TrajectoryError(f"unknown trajectory kind {self.kind!r} (known: {', '.join(KINDS)})")
+        if not isinstance(self.params, dict):
+            raise TrajectoryError(f"{self.kind} trajectory: params must be a dict, got "
+                                  f"{type(self.params).__name__}")
+        need, optional = KINDS[self.kind]
+        missing = [k for k in need if k not in self.params]
+        unknown = sorted(set(self.params) - set(need) - set(optional))
+        if missing or unknown:
+            what = (f"missing parameter(s) {', '.join(missing)}" if missing
+                    else f"unknown parameter(s) {', '.join(unknown)}")
+            raise TrajectoryError(f"{self.kind} trajectory: {what} (expects {', '.join(need)}"
+                                  f"{'; optional ' + ', '.join(optional) if optional else ''})")
+        if self.kind == "samples":
+            params = {}
+            for k, v in self.params.items():
+                try:
+                    a = np.array(v, dtype=np.float64)   # copy: the spec owns its arrays
+                except (TypeError, ValueError):
+                    raise TrajectoryError(f"samples trajectory: parameter '{k}' must be an array of "
+                                          f"numbers, got {type(v).__name__}") from None
+                a.flags.writeable = False
+                params[k] = a
+            if self.rate is not None or self.n_samples is not None:
+                raise TrajectoryError("samples trajectory: rate and n_samples do not apply (the "
+                                      "sample times are given)")
+        else:
+            params = {k: _jsonable(v, f"{self.kind} trajectory: parameter '{k}'")
+                      for k, v in self.params.items()}
+            for k in _SCALARS & set(params):
+                if not isinstance(params[k], float):
+                    raise TrajectoryError(f"{self.kind} trajectory: parameter '{k}' must be one number")
+            self._check_sampling()
+        object.__setattr__(self, "params", params)
+
+    def _check_sampling(self):
+        if (self.rate is None) == (self.n_samples is None):
+            raise TrajectoryError(f"{self.kind} trajectory: give exactly one of rate [Hz] and "
+                                  f"n_samples, {'not both' if self.rate is not None else 'got neither'}")
+        if self.rate is not None:
+            if isinstance(self.rate, bool) or not isinstance(self.rate, (int, float)) \
+                    or not math.isfinite(self.rate) or self.rate <= 0:
+                raise TrajectoryError(f"{self.kind} trajectory: rate must be a number > 0 [Hz], "
+                                      f"got {self.rate!r}")
+            object.__setattr__(self, "rate", float(self.rate))
+        elif isinstance(self.n_samples, bool) or not isinstance(self.n_samples, (int, np.integer)) \
+                or self.n_samples < 2:
+            raise TrajectoryError(f"{self.kind} trajectory: n_samples must be an integer >= 2, "
+                                  f"got {self.n_samples!r}")
+        else:
+            object.__setattr__(self, "n_samples", int(self.n_samples))
+
+    # --- forms
+    def to_json(self) -> dict:
+        """JSON-able dict without the sample arrays of kind "samples" (stored beside it)."""
+        d = {"kind": self.kind}
+        if self.kind != "samples":
+            d["params"] = dict(self.params)
+            d["rate" if self.rate is not None else "n_samples"] = (
+                self.rate if self.rate is not None else self.n_samples)
+        return d
+
+    def canonical(self) -> dict:
+        """to_json() plus, for "samples", each array's shape and sha256 (for fingerprints)."""
+        d = self.to_json()
+        if self.kind == "samples":
+            d["params"] = {k: {"shape": list(a.shape), "sha256": _array_sha(a)}
+                           for k, a in self.params.items()}
+        return d
+
+    def __eq__(self, other):
+        if not isinstance(other, TrajectorySpec):
+            return NotImplemented
+        return self.canonical() == other.canonical()
+
+    def __hash__(self):
+        from .robot_json import canonical
+        return hash(canonical(self.canonical()))
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints the spec moves (from q0, waypoints or q)."""
+        key = {"spline": "waypoints", "samples": "q"}.get(self.kind, "q0")
+        a = np.asarray(self.params[key])
+        return int(a.shape[-1]) if a.ndim >= 1 else 1
+
+    # --- generation
+    def generate(self, model: Model, name: str = "") -> tr.Trajectory:
+        """The engine Trajectory for `model`, checked against its active joints' position
+        limits (TrajectoryError naming the joint and the time)."""
+        na = model.n_active
+        if self.n_joints != na:
+            raise TrajectoryError(f"the {self.kind} trajectory moves "
+                                  f"{self.n_joints} joint(s) but the robot has {na} active joint(s) "
+                                  f"({', '.join(model.active_names)})")
+        if self.kind == "samples":
+            traj = tr.from_samples(**self.params, name=name)
+        else:
+            sampling = {"rate": self.rate} if self.rate is not None else {"n_samples": self.n_samples}
+            traj = _GENERATORS[self.kind](**self.params, **sampling, name=name)
+        big = np.finfo(float).max           # check_limits wants finite limits: inf -> huge
+        lower = np.where(np.isfinite(model.coord_lower[:na]), model.coord_lower[:na], -big)
+        upper = np.where(np.isfinite(model.coord_upper[:na]), model.coord_upper[:na], big)
+        tr.check_limits(traj, lower=lower, upper=upper, joint_names=list(model.active_names),
+                        joint_units=joint_units(model))
+        return traj
+
+
+DEFAULT_DURATION = 2.0      # s
+DEFAULT_RATE = 500.0        # Hz
+DEFAULT_FREQUENCY = 0.5     # Hz: one full swing and back in DEFAULT_DURATION
+DEFAULT_SPAN = {"rad": 0.5, "m": 0.1}   # half-range used where a joint limit is infinite
+
+
+def default_ranges(model: Model):
+    """(lower, upper) (n_active,) usable ranges: the joint limits, or ±0.5 rad / ±0.1 m about
+    zero (or a span of twice that from the finite limit) where a limit is infinite."""
+    na = model.n_active
+    lo, up = model.coord_lower[:na], model.coord_upper[:na]
+    w = np.array([DEFAULT_SPAN[u] for u in joint_units(model)])
+    flo, fup = np.isfinite(lo), np.isfinite(up)
+    lower = np.where(flo, lo, np.where(fup, up - 2 * w, -w))
+    upper = np.where(fup, up, np.where(flo, lo + 2 * w, w))
+    return lower, upper
+
+
+def default_trajectory_spec(model: Model, *, duration=DEFAULT_DURATION,
+                            rate=DEFAULT_RATE) -> TrajectorySpec:
+    """A smooth motion inside every active joint's limits: a sinusoid about the middle of each
+    range with amplitude 20 % of the range, starting at rest at 30 % of the range, reaching 70 %
+    at duration/2 and returning at rest (frequency 1/duration, phase -pi/2); 2 s at 500 Hz.
+    All joints move together, which keeps the built-in closed-chain modules assembled."""
+    if model.n_active == 0:
+        raise TrajectoryError("the robot has no active joint: there is nothing to move")
+    lower, upper = default_ranges(model)
+    mid, span = 0.5 * (lower + upper), upper - lower
+    return TrajectorySpec("sinusoid", {"q0": mid, "amplitude": 0.2 * span,
+                                       "frequency": 1.0 / float(duration), "duration": float(duration),
+                                       "phase": -0.5 * math.pi}, rate=float(rate))

@@ -1,0 +1,61 @@
+"""Build the example project files of resources/examples from module_library.catalog.EXAMPLES:
+
+    t3_776.h5  puma560.h5  scara.h5  five_bar_arm.h5
+
+Each holds the robot, its default trajectory "default" (a sinusoidal swing of every active joint
+between 30 % and 70 % of its range and back, 2 s) sampled at 100 Hz to keep the file small, a
+rest-to-rest quintic "reach" over the same span, and the results of both. Run from anywhere:
+
+    python resources/examples/make_examples.py [--out DIR] [--rate HZ]
+
+Re-runnable: every file is rebuilt and replaced atomically; the output is deterministic but for
+the creation times recorded in the files.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if importlib.util.find_spec("projects") is None:         # a source tree, not installed
+    sys.path.insert(0, os.path.dirname(os.path.dirname(HERE)))
+
+from module_library.catalog import EXAMPLES  # noqa: E402
+from projects import h5file, runner  # noqa: E402
+from projects.project import Project, TrajectorySpec  # noqa: E402
+from projects.trajectory_spec import default_ranges  # noqa: E402
+
+RATE = 100.0            # Hz: 201 samples per 2 s trajectory (each file ~0.5 MB or less)
+
+
+def build(name: str, out_dir: str, rate: float = RATE) -> str:
+    """Write example `name` to out_dir/name.h5 with results; returns the path."""
+    robot = EXAMPLES[name]()
+    project = Project.new(robot)
+    d = project.trajectories["default"]
+    project.trajectories["default"] = TrajectorySpec(d.kind, d.params, rate=rate)
+    lower, upper = default_ranges(robot.build())
+    span = upper - lower
+    project.add_trajectory("reach", TrajectorySpec(
+        "quintic", {"q0": lower + 0.3 * span, "q1": lower + 0.7 * span, "duration": 1.5}, rate=rate))
+    path = os.path.join(out_dir, f"{name}.h5")
+    h5file.save_project(project, path)
+    runner.run_project(path)
+    return path
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="Build the example project files.")
+    ap.add_argument("--out", default=HERE, help="output directory (default: this script's)")
+    ap.add_argument("--rate", type=float, default=RATE, help="sample rate [Hz]")
+    args = ap.parse_args(argv)
+    for name in EXAMPLES:
+        path = build(name, args.out, args.rate)
+        print(f"{path}: {os.path.getsize(path) / 1e6:.2f} MB")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
