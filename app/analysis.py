@@ -15,8 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
 
-from engine import trajectory as traj_lib
-from engine.errors import MBMAPError, TrajectoryError
+from engine.errors import MBMAPError
 from engine.evaluate import Result, iter_evaluate, joint_units, labels, result_shapes
 
 from . import bridge
@@ -62,6 +61,17 @@ class Outcome:
         return self.result is not None
 
 
+def stored_outcome(snapshot, result) -> Outcome:
+    """An Outcome for a result computed earlier (a full run, or one stored in the project)."""
+    out = Outcome(snapshot, False, result=result)
+    try:
+        out.model = snapshot.robot.build()
+    except MBMAPError as exc:
+        out.result = None
+        out.problems.append(Problem.from_message("error", "model", str(exc)))
+    return out
+
+
 class Cancelled(Exception):
     pass
 
@@ -101,27 +111,24 @@ def _run(out, snapshot, preview, progress, cancel, chunk):
                                     f"trajectory '{snapshot.current}' moves {traj.n_joints} joints "
                                     f"but the robot has {model.n_active} active joints"))
         return
-    n = model.n_active
-    try:
-        traj_lib.check_limits(traj, lower=model.coord_lower[:n], upper=model.coord_upper[:n],
-                              joint_names=list(model.active_names),
-                              joint_units=joint_units(model))
-    except TrajectoryError as exc:
-        out.problems.append(Problem.from_message("warning", "trajectory", str(exc)))
-    if preview:
+    idx = bridge.preview_indices(traj.n_samples) if preview else None
+    base = bridge.base_motion_at(getattr(snapshot.robot, "base_motion", None), traj.n_samples, idx)
+    if idx is not None:
         traj = bridge.preview(traj)
     out.trajectory = traj
-    out.result = evaluate_with_progress(model, traj, progress, cancel, chunk, out.problems)
+    chunk = chunk or (2048 if preview else None)     # a preview is one vectorised chunk
+    out.result = evaluate_with_progress(model, traj, base, progress, cancel, chunk, out.problems)
 
 
-def evaluate_with_progress(model, traj, progress=None, cancel=None, chunk=None, problems=None):
+def evaluate_with_progress(model, traj, base=None, progress=None, cancel=None, chunk=None,
+                           problems=None):
     """engine.evaluate.evaluate, chunk by chunk, reporting progress and honouring cancel."""
     n = traj.n_samples
     chunk = chunk or max(256, min(2048, n // 20 or 1))
     shapes = result_shapes(model)
     arrays = {k: np.empty((n, *s)) for k, s in shapes.items()}
     try:
-        for sl, part in iter_evaluate(model, traj.t, traj.q, traj.qd, traj.qdd, chunk=chunk):
+        for sl, part in iter_evaluate(model, traj.t, traj.q, traj.qd, traj.qdd, base, chunk=chunk):
             for k, v in part.items():
                 arrays[k][sl] = v
             if progress is not None:

@@ -1,85 +1,43 @@
-"""The app's one door to the projects layer, with stand-ins where it is not there yet.
+"""The app's one door to the projects layer and the module library's preset files.
 
-The projects layer (HDF5 project files, JSON, runner) is written alongside the app. Everything
-the app needs from it goes through this module: when a name exists in `projects` it is used,
-otherwise a minimal stand-in keeps the app working (projects in memory; saving, opening and
-exporting report that they are unavailable). `available(feature)` tells the window which
-actions to enable.
+Trajectory specifications, project files (HDF5), stored results, CSV import/export and module
+presets are all read and written by `projects` / `module_library.presets`; the app never
+touches a file format itself. This module adapts their functions to what the window needs
+(previews, in-memory results of this session, results-only exports).
 """
 from __future__ import annotations
 
 import dataclasses
-import importlib
-import math
-from dataclasses import dataclass, field
+import os
+import tempfile
 
 import numpy as np
 
 from engine import trajectory as traj_lib
-from engine.errors import ProjectFileError, TrajectoryError
-
-
-def _attr(module: str, name: str):
-    try:
-        return getattr(importlib.import_module(module), name)
-    except (ImportError, AttributeError):
-        return None
-
-
-_project_cls = _attr("projects.project", "Project")
-_spec_cls = _attr("projects.project", "TrajectorySpec")
-_default_spec = _attr("projects.project", "default_trajectory_spec")
-_save = _attr("projects.h5file", "save_project")
-_load = _attr("projects.h5file", "load_project")
-_read_result = _attr("projects.h5file", "read_result")
-_export_csv = _attr("projects.export", "export_csv")
-_export_h5 = _attr("projects.export", "export_hdf5")
+from engine.errors import ProjectFileError
+from module_library import presets as _presets
+from projects import csv_io, h5file
+from projects.project import Project, default_trajectory_spec
+from projects.trajectory_spec import KINDS as _KINDS
+from projects.trajectory_spec import TrajectorySpec
 
 PREVIEW_SAMPLES = 1000
+KINDS = tuple(_KINDS)
+DEFAULT_NAME = "default"      # the trajectory a new project starts with (Project.new)
 
 
 def available(feature: str) -> bool:
-    """'save', 'open', 'export_csv', 'export_hdf5', 'project', 'trajectory_spec'."""
-    return {"save": _save, "open": _load, "export_csv": _export_csv, "export_hdf5": _export_h5,
-            "project": _project_cls, "trajectory_spec": _spec_cls}.get(feature) is not None
+    """Every feature the window offers is provided by the projects layer."""
+    return True
 
 
 # --- trajectory specifications ------------------------------------------------------------
 
-@dataclass(frozen=True)
-class _StandInTrajectorySpec:
-    """Stand-in for projects.project.TrajectorySpec: a generator kind and its arguments, as
-    named by the engine.trajectory functions (angles rad, lengths m, time s)."""
-
-    kind: str
-    params: dict = field(default_factory=dict)
-    rate: float | None = None
-    n_samples: int | None = None
-
-    def generate(self, model=None):
-        p = {k: (np.asarray(v, dtype=float) if isinstance(v, (list, tuple)) else v)
-             for k, v in self.params.items()}
-        when = {"rate": self.rate} if self.rate is not None else {"n_samples": self.n_samples}
-        if self.kind == "quintic":
-            return traj_lib.quintic(p["q0"], p["q1"], p["duration"], **when)
-        if self.kind == "trapezoidal":
-            return traj_lib.trapezoidal(p["q0"], p["q1"], p["v_max"], p["a_max"], **when)
-        if self.kind == "spline":
-            return traj_lib.spline(p["times"], p["waypoints"], **when)
-        if self.kind == "sinusoid":
-            return traj_lib.sinusoid(p["q0"], p["amplitude"], p["frequency"], p["duration"],
-                                     phase=p.get("phase", 0.0), **when)
-        if self.kind == "samples":
-            return traj_lib.from_samples(p["t"], p["q"])
-        raise TrajectoryError(f"unknown trajectory kind '{self.kind}'")
-
-
-TrajectorySpec = _spec_cls or _StandInTrajectorySpec
-KINDS = ("quintic", "trapezoidal", "spline", "sinusoid", "samples")
-
-
 def make_spec(kind: str, params: dict, *, rate=None, n_samples=None):
-    """A trajectory specification of the projects layer (or the stand-in)."""
+    """A TrajectorySpec; "samples" takes no sampling, the others a rate (default 500 Hz) or
+    a number of samples."""
+    if kind == "samples":
+        return TrajectorySpec(kind, dict(params))
     if rate is None and n_samples is None:
         rate = 500.0
     if rate is not None:
@@ -88,79 +46,123 @@ def make_spec(kind: str, params: dict, *, rate=None, n_samples=None):
 
 
 def spec_with(spec, **changes):
-    """A copy of `spec` with fields replaced (specs are immutable dataclasses)."""
+    """A copy of `spec` with fields replaced (validated again: TrajectoryError if wrong)."""
+    if changes.get("kind", spec.kind) == "samples":
+        changes.update(rate=None, n_samples=None)
     return dataclasses.replace(spec, **changes)
 
 
 def default_spec(model):
-    """The projects layer's default trajectory for `model`, or a quintic move of every active
-    joint from 0 (clipped into its limits) a little way towards its upper limit in 2 s."""
-    if _default_spec is not None:
-        return _default_spec(model)
-    n = model.n_active
-    lo, up = np.asarray(model.coord_lower[:n]), np.asarray(model.coord_upper[:n])
-    q0 = np.clip(np.zeros(n), lo, up)
-    q1 = q0 + np.minimum(0.4 * (up - q0), math.radians(45.0))
-    q1 = np.where(np.isfinite(q1), q1, q0 + math.radians(30.0))
-    return make_spec("quintic", {"q0": q0.tolist(), "q1": q1.tolist(), "duration": 2.0},
-                     rate=500.0)
+    return default_trajectory_spec(model)
+
+
+def preview_indices(n_samples: int, n: int = PREVIEW_SAMPLES) -> np.ndarray | None:
+    """Indices of at most about `n` of `n_samples` samples (every k-th and the last), or None
+    when the trajectory is short enough to preview whole."""
+    if n_samples <= int(1.5 * n):
+        return None
+    return np.unique(np.r_[np.arange(0, n_samples, n_samples // n), n_samples - 1])
 
 
 def preview(trajectory, n: int = PREVIEW_SAMPLES):
-    """At most about `n` samples of `trajectory` (every k-th, the last one kept)."""
-    if trajectory.n_samples <= int(1.5 * n):
+    """At most about `n` samples of `trajectory`."""
+    idx = preview_indices(trajectory.n_samples, n)
+    if idx is None:
         return trajectory
-    idx = np.unique(np.r_[np.arange(0, trajectory.n_samples, trajectory.n_samples // n),
-                          trajectory.n_samples - 1])
     return traj_lib.Trajectory(trajectory.t[idx], trajectory.q[idx], trajectory.qd[idx],
                                trajectory.qdd[idx], trajectory.name)
 
 
+def base_motion_at(base_motion, n_samples: int, idx=None):
+    """The robot's base motion for a run (None when the base is still); a sampled one is
+    indexed by the preview's `idx`."""
+    if base_motion is None or base_motion.is_still:
+        return None
+    if idx is None:
+        return base_motion
+    parts = {}
+    for k in ("omega", "omega_dot", "accel", "velocity"):
+        arr = np.asarray(getattr(base_motion, k), dtype=float)
+        parts[k] = arr if arr.shape == (3,) else arr[idx]
+    return type(base_motion)(**parts)
+
+
+def import_csv(path: str, joint_names=None):
+    """A "samples" TrajectorySpec from a CSV file (projects.csv_io)."""
+    return csv_io.import_trajectory_csv(path, joint_names)
+
+
 # --- projects -----------------------------------------------------------------------------
 
-@dataclass
-class _StandInProject:
-    """Stand-in for projects.project.Project (in memory only)."""
-
-    robot: object
-    trajectories: dict = field(default_factory=dict)
-    results: dict = field(default_factory=dict)
-    path: str | None = None
-
-    @classmethod
-    def new(cls, robot):
-        return cls(robot=robot, trajectories={"main": default_spec(robot.build())})
-
-
-Project = _project_cls or _StandInProject
-
-
 def new_project(robot):
-    """A project holding `robot` and its default trajectory."""
-    project = Project.new(robot)
-    if not project.trajectories:
-        project.trajectories["main"] = default_spec(robot.build())
-    return project
-
-
-def save_project(project, path: str) -> None:
-    if _save is None:
-        raise ProjectFileError(f"{path}: saving needs the projects layer (projects.h5file), "
-                               "which is not installed yet")
-    _save(project, path)
+    return Project.new(robot)
 
 
 def load_project(path: str):
-    if _load is None:
-        raise ProjectFileError(f"{path}: opening needs the projects layer (projects.h5file), "
-                               "which is not installed yet")
-    return _load(path)
+    return h5file.load_project(path)
 
 
-def export_results(result, path: str, kind: str) -> None:
-    """Write `result` (engine Result) to CSV or HDF5 through the projects layer."""
-    fn = _export_csv if kind == "csv" else _export_h5
-    if fn is None:
-        raise ProjectFileError(f"{path}: exporting {kind.upper()} needs projects.export, "
-                               "which is not installed yet")
-    fn(result, path)
+def stored_result(project, name: str):
+    """The stored engine Result of trajectory `name` when it is current, else None."""
+    if project.path and name in project.results and project.status(name) == "current":
+        return h5file.read_result(project.path, name)
+    return None
+
+
+def save(robot, trajectories: dict, source, path: str, results: dict) -> object:
+    """Save robot + trajectories to `path`. `source`: the Project last loaded or saved (its
+    stored results are carried over), or None. `results`: name -> engine Result computed for
+    exactly these inputs. Returns the saved Project."""
+    project = Project(robot, dict(trajectories),
+                      dict(source.results) if source is not None else {},
+                      source.path if source is not None else None)
+    project.results = {n: info for n, info in project.results.items() if n in trajectories}
+    h5file.save_project(project, path, results=dict(results))
+    return project
+
+
+def export_csv(result, path: str) -> None:
+    csv_io.write_result_csv(result, path)
+
+
+def export_hdf5(robot, trajectory_name: str, spec, result, path: str) -> None:
+    """A results-only HDF5 file (format "mbmap-results") of one in-memory result: written as a
+    temporary project, then exported by projects.h5file.export_results."""
+    folder = os.path.dirname(os.path.abspath(path))
+    with tempfile.TemporaryDirectory(dir=folder) as tmp:
+        project_path = os.path.join(tmp, "export.h5")
+        h5file.save_project(Project(robot, {trajectory_name: spec}), project_path,
+                            results={trajectory_name: result})
+        h5file.export_results(project_path, path, [trajectory_name])
+
+
+# --- module presets -----------------------------------------------------------------------
+
+def save_preset(path: str, type_name: str, params: dict) -> None:
+    _presets.save_preset(path, type_name, params)
+
+
+def load_preset(path: str, type_name: str | None = None) -> tuple[str, dict]:
+    return _presets.load_preset(path, type_name)
+
+
+def describe_error(exc: Exception) -> str:
+    """One line for a message box."""
+    if isinstance(exc, OSError):
+        return f"{getattr(exc, 'filename', '') or ''}: {exc.strerror or exc}".strip(": ")
+    return str(exc)
+
+
+__all__ = ["ProjectFileError", "TrajectorySpec", "KINDS", "make_spec", "spec_with",
+           "default_spec", "preview", "preview_indices", "base_motion_at", "import_csv",
+           "new_project", "load_project", "stored_result", "save", "export_csv",
+           "export_hdf5", "save_preset", "load_preset"]
+
+
+def generate_unchecked(spec):
+    """The spec's samples without the joint-limit check (for previews that show where a
+    trajectory leaves its limits). The spec's params are the engine generator's arguments."""
+    if spec.kind == "samples":
+        return traj_lib.from_samples(**spec.params)
+    sampling = {"rate": spec.rate} if spec.rate is not None else {"n_samples": spec.n_samples}
+    return getattr(traj_lib, spec.kind)(**spec.params, **sampling)

@@ -22,7 +22,7 @@ class Snapshot:
 
     robot: object
     trajectories: tuple
-    current: str = "main"
+    current: str = "default"
 
     @property
     def trajectory(self):
@@ -74,10 +74,21 @@ class Document(QObject):
     def __init__(self, snapshot: Snapshot, path: str | None = None, parent=None):
         super().__init__(parent)
         self.undo_stack = QUndoStack(self)
-        self.undo_stack.cleanChanged.connect(lambda clean: self.dirtyChanged.emit(not clean))
+        self.undo_stack.cleanChanged.connect(self._clean_changed)
         self._snapshot = snapshot
         self.path = path
-        self.results = {}      # trajectory name -> engine Result of the last full run
+        self.project = None    # the projects.Project last opened or saved (stored results)
+        self.results = {}      # trajectory name -> (robot, spec, engine Result) of full runs
+
+    def current_results(self) -> dict:
+        """name -> engine Result of this session's full runs whose inputs are still current."""
+        s = self._snapshot
+        specs = dict(s.trajectories)
+        return {n: res for n, (robot, spec, res) in self.results.items()
+                if robot == s.robot and specs.get(n) == spec}
+
+    def _clean_changed(self, clean: bool) -> None:
+        self.dirtyChanged.emit(not clean)
 
     @property
     def snapshot(self) -> Snapshot:
@@ -107,17 +118,21 @@ class Document(QObject):
     def edit_trajectory(self, spec, text: str, key: str | None = None) -> None:
         self.edit(self._snapshot.with_trajectory(spec), text, key)
 
-    def reset(self, snapshot: Snapshot, path: str | None = None, results=None) -> None:
-        """Start afresh (New, Open): no undo history, clean."""
+    def reset(self, snapshot: Snapshot, path: str | None = None, project=None,
+              results: dict | None = None) -> None:
+        """Start afresh (New, Open): no undo history, clean. `results`: name -> (robot, spec,
+        engine Result) already computed (stored in the project)."""
         self.undo_stack.clear()
         self.results = dict(results or {})
+        self.project = project
         self.path = path
         self._set(snapshot)
         self.undo_stack.setClean()
         self.pathChanged.emit(path or "")
         self.dirtyChanged.emit(False)
 
-    def mark_saved(self, path: str) -> None:
+    def mark_saved(self, path: str, project=None) -> None:
         self.path = path
+        self.project = project if project is not None else self.project
         self.undo_stack.setClean()
         self.pathChanged.emit(path)

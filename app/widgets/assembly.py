@@ -8,7 +8,7 @@ import math
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor, QKeySequence, QShortcut
 from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QListWidget, QListWidgetItem,
-                               QPushButton, QVBoxLayout, QWidget)
+                               QToolButton, QVBoxLayout, QWidget)
 
 from module_library import lookup
 
@@ -85,12 +85,13 @@ class AssemblyPanel(QWidget):
         self.list.setToolTip("The robot's modules from the base out. Drag to reorder; drop palette "
                              "modules here; select a boundary (↳) to edit its connection angles.")
         buttons = QHBoxLayout()
-        self.up = QPushButton("▲", toolTip="Move the selected module towards the base")
-        self.down = QPushButton("▼", toolTip="Move the selected module towards the tool")
-        self.duplicate = QPushButton("Duplicate", toolTip="Duplicate the selected module (Ctrl+D)")
-        self.remove = QPushButton("Remove", toolTip="Remove the selected module (Del)")
+        self.up = QToolButton(text="▲", toolTip="Move the selected module towards the base")
+        self.down = QToolButton(text="▼", toolTip="Move the selected module towards the tool")
+        self.duplicate = QToolButton(text="Duplicate", toolTip="Duplicate the selected module (Ctrl+D)")
+        self.remove = QToolButton(text="Remove", toolTip="Remove the selected module (Del)")
         for b in (self.up, self.down, self.duplicate, self.remove):
             buttons.addWidget(b)
+        buttons.addStretch(1)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
         layout.addWidget(self.list)
@@ -115,11 +116,12 @@ class AssemblyPanel(QWidget):
         self._n_modules = len(robot.modules)
         for k, m in enumerate(robot.modules):
             cls = lookup(m.type)
-            edited = f" · {len(m.params)} edited" if m.params else ""
+            edited = " ✎" if m.params else ""
             item = QListWidgetItem(module_icon(m.type), f"{k + 1}. {cls.title}  [{cls.number}]{edited}")
             item.setData(_KIND, MODULE)
             item.setData(_INDEX, k)
-            item.setToolTip(f"{k + 1}_{m.type}: {cls.description}")
+            item.setToolTip(f"{k + 1}_{m.type}: {cls.description}"
+                            + (f"\n{len(m.params)} parameter(s) differ from the defaults" if m.params else ""))
             item.setFlags(item.flags() | Qt.ItemFlag.ItemIsDragEnabled)
             self.list.addItem(item)
             if k < len(robot.connections):

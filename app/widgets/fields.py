@@ -38,7 +38,7 @@ class NumberField(QWidget):
         if self.shown_unit:
             self.spin.setSuffix(f" {self.shown_unit}")
         self.spin.setToolTip(tooltip)
-        self.spin.setMinimumWidth(96)
+        self.spin.setMinimumWidth(80)
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.spin)

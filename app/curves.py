@@ -1,0 +1,87 @@
+"""Which result arrays can be plotted, as named curves in designer units (no Qt, no physics:
+columns of the engine's result arrays, scaled to degrees/mm, and vector magnitudes)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import units
+
+
+@dataclass(frozen=True)
+class Curve:
+    key: str          # unique, stable across edits of the same robot ("effort/1_base_revolute/turn")
+    group: str        # the plot it goes in
+    label: str        # legend text
+    unit: str         # display unit
+    values: np.ndarray  # (N,)
+
+
+# group -> short axis label
+AXIS = {"Actuator efforts": "effort", "Joint positions": "q", "Joint velocities": "qd",
+        "Joint accelerations": "qdd", "Actuator power": "power", "Pin forces": "pin force",
+        "Interface forces": "interface F", "Interface moments": "interface M",
+        "Closure residual": "residual", "Closure conditioning": "cond.", "Energy": "energy",
+        "Tool position": "tool"}
+GROUPS = ("Actuator efforts", "Joint positions", "Joint velocities", "Joint accelerations",
+          "Actuator power", "Pin forces", "Interface forces", "Interface moments",
+          "Closure residual", "Closure conditioning", "Energy", "Tool position")
+DEFAULT_GROUPS = ("Actuator efforts", "Joint positions", "Actuator power", "Pin forces")
+
+
+def _short(name: str) -> str:
+    """'2_seven_bar/A' -> '2 A' (module number and joint or cut); '3_wrist' -> '3 wrist'."""
+    module, _, part = name.partition("/")
+    number, _, type_name = module.partition("_")
+    return f"{number} {part}" if part else f"{number} {type_name}"
+
+
+def curves(result) -> list[Curve]:
+    """Every plottable curve of an engine Result, in group order."""
+    a, lab, ju = result.arrays, result.labels, result.joint_units
+    out: list[Curve] = []
+    active = lab.get("active", [f"joint {k + 1}" for k in range(a["q"].shape[1])])
+    for j, name in enumerate(active):
+        out.append(Curve(f"effort/{name}", "Actuator efforts", _short(name),
+                         units.effort_unit(ju[j]), a["effort"][:, j]))
+    for d, (field, group) in enumerate((("q", "Joint positions"), ("qd", "Joint velocities"),
+                                        ("qdd", "Joint accelerations"))):
+        for j, name in enumerate(active):
+            u, f = units.joint_display(ju[j], d)
+            out.append(Curve(f"{field}/{name}", group, _short(name), u, a[field][:, j] * f))
+    for j, name in enumerate(active):
+        out.append(Curve(f"power/{name}", "Actuator power", _short(name), "W", a["power"][:, j]))
+    for c, name in enumerate(lab.get("cuts", [])):
+        pf = a["pin_force"][:, c]
+        out.append(Curve(f"pin/{name}/|F|", "Pin forces", f"{_short(name)} |F|", "N",
+                         np.linalg.norm(pf, axis=1)))
+        for k, axis in enumerate("xz"):
+            out.append(Curve(f"pin/{name}/{axis}", "Pin forces", f"{_short(name)} {axis}", "N",
+                             pf[:, k]))
+    for field, group, unit in (("interface_force", "Interface forces", "N"),
+                               ("interface_moment", "Interface moments", "N m")):
+        for m, name in enumerate(lab.get("modules", [])):
+            v = a[field][:, m]
+            out.append(Curve(f"{field}/{name}/||", group, f"{_short(name)} |{unit[0]}|", unit,
+                             np.linalg.norm(v, axis=1)))
+            for k, axis in enumerate("xyz"):
+                out.append(Curve(f"{field}/{name}/{axis}", group, f"{_short(name)} {axis}", unit, v[:, k]))
+    out.append(Curve("closure_residual", "Closure residual", "largest residual", "mm",
+                     a["closure_residual"] * 1000.0))
+    out.append(Curve("closure_condition", "Closure conditioning", "condition number", "",
+                     a["closure_condition"]))
+    for field, label in (("kinetic_energy", "kinetic"), ("potential_energy", "potential")):
+        out.append(Curve(field, "Energy", label, "J", a[field]))
+    for k, axis in enumerate("xyz"):
+        out.append(Curve(f"tool/{axis}", "Tool position", axis, "mm", a["tool_position"][:, k] * 1000.0))
+    return out
+
+
+def default_checked(curve: Curve, has_loops: bool) -> bool:
+    """Curves shown before the designer chooses."""
+    if curve.group not in DEFAULT_GROUPS:
+        return False
+    if curve.group == "Pin forces":
+        return curve.key.endswith("|F|")
+    return True

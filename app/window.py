@@ -1,0 +1,368 @@
+"""The main window: dockable panels (layout remembered in QSettings), menus, toolbar,
+shortcuts, and the wiring between the document, the panels and the analysis service."""
+from __future__ import annotations
+
+from PySide6.QtCore import QSettings, Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QStackedWidget, QWidget
+
+from engine.errors import MBMAPError
+from module_library import lookup
+
+from . import edits
+from .analysis import AnalysisService, stored_outcome
+from .file_actions import FileActions
+from .status import StatusBar
+from .widgets.assembly import BOUNDARY, MODULE, AssemblyPanel
+from .widgets.connection_form import ConnectionForm
+from .widgets.palette import ModulePalette
+from .widgets.param_form import ParameterForm
+from .widgets.plots import PlotPanel
+from .widgets.problems import ProblemsPanel
+from .widgets.robot_form import RobotForm
+from .widgets.summary import SummaryPanel
+from .widgets.trajectory_editor import TrajectoryEditor, adapt_trajectory
+from .widgets.view3d import RobotView
+
+LAYOUT_VERSION = 1
+
+
+class MainWindow(QMainWindow):
+    """`outcomeShown(Outcome)` after the panels show an analysis (preview or full run)."""
+
+    outcomeShown = Signal(object)
+
+    def __init__(self, document, settings: QSettings | None = None, restore_layout=True):
+        super().__init__()
+        self.doc = document
+        self.settings = settings or QSettings("MBMAP", "mbmap")
+        self.service = AnalysisService(self)
+        self.model = None           # the last model that built
+        self.outcome = None         # the last outcome shown
+        self.selection = (MODULE, 0)
+        self._make_panels()
+        self._make_docks()
+        self.files = FileActions(self)
+        self._make_actions()
+        self._wire()
+        self.resize(1280, 800)
+        self._restore = restore_layout
+        self._default_state = None
+        self._document_changed(self.doc.snapshot)
+        self._title()
+
+    # construction
+    def _make_panels(self):
+        self.palette = ModulePalette()
+        self.assembly = AssemblyPanel()
+        self.param_form = ParameterForm()
+        self.connection_form = ConnectionForm()
+        self.editor = QStackedWidget()
+        hint = QLabel("Select a module or a connection in the assembly.")
+        hint.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        for w in (hint, self.param_form, self.connection_form):
+            self.editor.addWidget(w)
+        self.robot_form = RobotForm()
+        self.traj_editor = TrajectoryEditor()
+        self.plots = PlotPanel()
+        self.view3d = RobotView()
+        self.summary = SummaryPanel()
+        self.problems = ProblemsPanel()
+        self.status = StatusBar()
+        self.setStatusBar(self.status)
+        central = QWidget()
+        self.setCentralWidget(central)
+        central.hide()              # every panel is a dock; the docks share the whole window
+        self.setDockNestingEnabled(True)
+
+    def _dock(self, title, widget, name, area):
+        dock = QDockWidget(title, self)
+        dock.setObjectName(name)
+        dock.setWidget(widget)
+        self.addDockWidget(area, dock)
+        return dock
+
+    def _make_docks(self):
+        L, R, B = (Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea,
+                   Qt.DockWidgetArea.BottomDockWidgetArea)
+        d = self.docks = {}
+        d["palette"] = self._dock("Module palette", self.palette, "palette", L)
+        d["assembly"] = self._dock("Assembly", self.assembly, "assembly", L)
+        d["view3d"] = self._dock("3D view", self.view3d, "view3d", L)
+        d["plots"] = self._dock("Plots", self.plots, "plots", R)
+        d["parameters"] = self._dock("Parameters", self.editor, "parameters", R)
+        d["robot"] = self._dock("Base/tool", self.robot_form, "robot", R)
+        d["trajectory"] = self._dock("Trajectory", self.traj_editor, "trajectory", R)
+        d["summary"] = self._dock("Results summary", self.summary, "summary", B)
+        d["problems"] = self._dock("Problems", self.problems, "problems", B)
+        self.splitDockWidget(d["palette"], d["view3d"], Qt.Orientation.Horizontal)
+        self.splitDockWidget(d["palette"], d["assembly"], Qt.Orientation.Vertical)
+        self.splitDockWidget(d["plots"], d["parameters"], Qt.Orientation.Horizontal)
+        self.tabifyDockWidget(d["parameters"], d["robot"])
+        self.tabifyDockWidget(d["robot"], d["trajectory"])
+        d["parameters"].raise_()
+        self.splitDockWidget(d["summary"], d["problems"], Qt.Orientation.Horizontal)
+
+    def _default_sizes(self):
+        d = self.docks
+        self.resizeDocks([d["palette"], d["view3d"], d["plots"], d["parameters"]],
+                         [200, 300, 500, 280], Qt.Orientation.Horizontal)
+        self.resizeDocks([d["palette"], d["assembly"]], [300, 240], Qt.Orientation.Vertical)
+        self.resizeDocks([d["plots"], d["summary"]], [580, 150], Qt.Orientation.Vertical)
+        self.resizeDocks([d["summary"], d["problems"]], [760, 520], Qt.Orientation.Horizontal)
+
+    def _action(self, text, slot, shortcut=None, tip="", menu=None):
+        a = QAction(text, self)
+        if shortcut is not None:
+            a.setShortcut(QKeySequence(shortcut))
+        a.setToolTip(f"{tip or text} ({a.shortcut().toString()})" if shortcut else tip or text)
+        a.setStatusTip(tip or text)
+        a.triggered.connect(slot)
+        if menu is not None:
+            menu.addAction(a)
+        return a
+
+    def _make_actions(self):
+        K, f = QKeySequence.StandardKey, self.files
+        mb = self.menuBar()
+        m = mb.addMenu("&File")
+        self.act = {}
+        self.act["new"] = self._action("&New…", f.new, K.New, "New project from an example or a module sequence", m)
+        self.act["open"] = self._action("&Open…", f.open, K.Open, "Open a project file (.h5)", m)
+        self.recent_menu = m.addMenu("Open &Recent")
+        self.act["save"] = self._action("&Save", f.save, K.Save, "Save the project", m)
+        self.act["save_as"] = self._action("Save &As…", f.save_as, K.SaveAs, "Save the project under a new name", m)
+        m.addSeparator()
+        ex = m.addMenu("&Export")
+        self.act["export_csv"] = self._action("Results as CSV…", lambda: f.export_results("csv"), None, "Write the shown results to CSV", ex)
+        self.act["export_h5"] = self._action("Results as HDF5…", lambda: f.export_results("hdf5"), None, "Write the shown results to HDF5", ex)
+        self.act["export_png"] = self._action("Plots as PNG…", f.export_plots, "Ctrl+E", "Save the plots as a PNG image", ex)
+        self.act["export_window"] = self._action("Window as PNG…", f.export_window, None, "Save a screenshot of the window", ex)
+        m.addSeparator()
+        self._action("&Quit", self.close, K.Quit, "Quit MBMAP", m)
+        m = mb.addMenu("&Edit")
+        self.act["undo"] = self.doc.undo_stack.createUndoAction(self, "&Undo")
+        self.act["undo"].setShortcut(K.Undo)
+        self.act["redo"] = self.doc.undo_stack.createRedoAction(self, "&Redo")
+        self.act["redo"].setShortcuts([QKeySequence(K.Redo), QKeySequence("Ctrl+Y")])
+        m.addAction(self.act["undo"])
+        m.addAction(self.act["redo"])
+        m.addSeparator()
+        self.act["duplicate"] = self._action("&Duplicate module", self.assembly._duplicate, "Ctrl+D", "Duplicate the selected module", m)
+        self.act["remove"] = self._action("&Remove module", self.assembly._remove, None, "Remove the selected module", m)
+        m = mb.addMenu("&Run")
+        self.act["run"] = self._action("&Run full trajectory", self.run_full, "F5", "Evaluate the whole trajectory in the background", m)
+        self.act["cancel"] = self._action("&Cancel run", self.service.cancel, "Esc", "Stop the running evaluation", m)
+        self.act["play"] = self._action("&Play / pause", self.view3d.play.toggle, "Ctrl+P", "Animate the robot along the trajectory", m)
+        m = mb.addMenu("&View")
+        for dock in self.docks.values():
+            m.addAction(dock.toggleViewAction())
+        m.addSeparator()
+        self._action("Reset &layout", self.reset_layout, None, "Put every panel back where it started", m)
+        m = mb.addMenu("&Help")
+        self._action("&About MBMAP", self.files.about, None, "About MBMAP", m)
+        tb = self.addToolBar("Main")
+        tb.setObjectName("toolbar")
+        for k in ("new", "open", "save", "undo", "redo", "run", "cancel", "play"):
+            tb.addAction(self.act[k])
+        self.act["cancel"].setEnabled(False)
+        self.files.update_recent_menu()
+
+    def _wire(self):
+        d, a, s = self.doc, self.assembly, self.service
+        d.changed.connect(self._document_changed)
+        d.dirtyChanged.connect(lambda _d: self._title())
+        d.pathChanged.connect(lambda _p: self._title())
+        self.palette.appendRequested.connect(lambda t: self.insert_module(t, None))
+        a.insertRequested.connect(self.insert_module)
+        a.moveRequested.connect(self._move)
+        a.removeRequested.connect(lambda k: self._robot_edit(edits.remove_module(d.robot, k), "Remove module", select=(MODULE, max(k - 1, 0))))
+        a.duplicateRequested.connect(lambda k: self._robot_edit(edits.duplicate_module(d.robot, k), "Duplicate module", select=(MODULE, k + 1)))
+        a.selected.connect(self._selected)
+        self.param_form.paramEdited.connect(
+            lambda i, n, v: d.edit_robot(d.robot.with_param(i, n, v), f"Edit {n} of module {i + 1}", f"param:{i}:{n}"))
+        self.param_form.paramReset.connect(
+            lambda i, n: d.edit_robot(edits.reset_param(d.robot, i, n), f"Reset {n} of module {i + 1}"))
+        self.param_form.paramsReplaced.connect(
+            lambda i, p: d.edit_robot(edits.replace_params(d.robot, i, p), f"Preset for module {i + 1}"))
+        self.connection_form.connectionEdited.connect(
+            lambda k, e: d.edit_robot(d.robot.with_connection(k, e), f"Edit connection {k + 1}", f"conn:{k}"))
+        self.robot_form.robotEdited.connect(lambda r, text, key: d.edit_robot(r, text, key or None))
+        self.traj_editor.specEdited.connect(lambda sp, text, key: d.edit_trajectory(sp, text, key or None))
+        s.previewReady.connect(self._show_outcome)
+        s.runStarted.connect(lambda: self._running(True))
+        s.progress.connect(self.status.progress.setValue)
+        s.runFinished.connect(self._run_finished)
+        self.status.cancelRequested.connect(s.cancel)
+        self.plots.timeChanged.connect(self.view3d.set_time)
+        self.view3d.timeChanged.connect(self.plots.set_time)
+        self.summary.timeRequested.connect(self.set_time)
+        self.problems.problemActivated.connect(self._problem_activated)
+        self.problems.countChanged.connect(self.status.set_counts)
+
+    # layout
+    def showEvent(self, event):
+        super().showEvent(event)
+        if self._default_state is None:
+            self._default_sizes()
+            self._default_state = self.saveState(LAYOUT_VERSION)
+            QTimer.singleShot(0, self._after_first_show)
+
+    def _after_first_show(self):
+        self._default_sizes()          # again, now that the docks have their real geometry
+        self._default_state = self.saveState(LAYOUT_VERSION)
+        if self._restore:
+            self.restore_layout()
+
+    def restore_layout(self):
+        geometry = self.settings.value("window/geometry")
+        state = self.settings.value("window/state")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        if state is not None:
+            self.restoreState(state, LAYOUT_VERSION)
+
+    def save_layout(self):
+        self.settings.setValue("window/geometry", self.saveGeometry())
+        self.settings.setValue("window/state", self.saveState(LAYOUT_VERSION))
+        self.settings.sync()
+
+    def reset_layout(self):
+        if self._default_state is not None:
+            self.restoreState(self._default_state, LAYOUT_VERSION)
+
+    # document -> panels
+    def _document_changed(self, snapshot):
+        robot = snapshot.robot
+        kind, index = self.selection
+        self.assembly.set_robot(robot, (kind, index))
+        self.robot_form.set_robot(robot)
+        self.traj_editor.set_state(snapshot.trajectory, None)
+        self._refresh_editor()
+        full = self.doc.current_results().get(snapshot.current)
+        if full is not None:               # a full run of exactly these inputs: show it
+            self._show_outcome(stored_outcome(snapshot, full))
+        else:
+            self.service.request_preview(snapshot)
+
+    def _selected(self, kind, index):
+        self.selection = (kind, index)
+        self._refresh_editor()
+
+    def _refresh_editor(self):
+        kind, index = self.selection
+        robot = self.doc.robot
+        if kind == MODULE and 0 <= index < len(robot.modules):
+            self.param_form.show_module(robot, index)
+            self._mark_problems()
+            self.editor.setCurrentWidget(self.param_form)
+        elif kind == BOUNDARY and 0 <= index < len(robot.connections):
+            self.connection_form.show_boundary(robot, index)
+            self.editor.setCurrentWidget(self.connection_form)
+        else:
+            self.editor.setCurrentIndex(0)
+
+    def _mark_problems(self):
+        if self.outcome is None or self.outcome.snapshot != self.doc.snapshot:
+            return
+        for p in self.outcome.problems:
+            if p.module == self.param_form.index and p.stage == "model":
+                self.param_form.mark(p.message, p.parameter)
+
+    # edits
+    def _robot_edit(self, robot, text, select=None):
+        """An edit of the module list. When it changes the number of active joints, the
+        trajectory is remade for the new robot (same kind and sampling) in the same step."""
+        if select is not None:
+            self.selection = select
+        snapshot = self.doc.snapshot.with_robot(robot)
+        spec = snapshot.trajectory
+        try:
+            model = robot.build()
+        except MBMAPError:
+            model = None
+        if model is not None and model.n_active and getattr(spec, "n_joints", model.n_active) != model.n_active:
+            snapshot = snapshot.with_trajectory(adapt_trajectory(spec, model))
+            self.status.showMessage(f"The robot now has {model.n_active} active joints: the "
+                                    "trajectory was remade for them", 6000)
+        self.doc.edit(snapshot, text)
+
+    def insert_module(self, type_name, position=None):
+        n = len(self.doc.robot.modules)
+        position = n if position is None else position
+        self._robot_edit(edits.insert_module(self.doc.robot, type_name, position),
+                         f"Add {lookup(type_name).title}", select=(MODULE, position))
+
+    def _move(self, source, position):
+        target = position - 1 if position > source else position
+        self._robot_edit(edits.move_module(self.doc.robot, source, position), "Move module",
+                         select=(MODULE, target))
+
+    # analysis -> panels
+    def _show_outcome(self, out):
+        self.outcome = out
+        if out.model is not None:
+            self.model = out.model
+            if out.snapshot.trajectory == self.doc.snapshot.trajectory:
+                self.traj_editor.set_state(out.snapshot.trajectory, out.model)
+        self.problems.set_problems(out.problems)
+        self._mark_problems()
+        if out.ok:
+            label = (f"Preview ({out.result.n_samples} samples)" if out.preview
+                     else f"Full run ({out.result.n_samples} samples)")
+            self.plots.set_result(out.result, out.model)
+            self.view3d.set_result(out.result, out.model)
+            self.summary.set_result(out.result, label)
+            self.status.info.setText(f"{label}: evaluated in {out.seconds * 1000:.0f} ms")
+        elif out.cancelled:
+            self.status.info.setText("Run cancelled; showing the previous results")
+        else:
+            self.status.info.setText("The robot or its trajectory has errors (see Problems); "
+                                     "showing the last valid results")
+        self.outcomeShown.emit(out)
+
+    def run_full(self) -> bool:
+        """Evaluate the whole current trajectory in a worker thread."""
+        return self.service.run(self.doc.snapshot)
+
+    def _running(self, on):
+        self.status.set_running(on)
+        self.act["run"].setEnabled(not on)
+        self.act["cancel"].setEnabled(on)
+
+    def _run_finished(self, out):
+        self._running(False)
+        if out.ok:
+            s = out.snapshot
+            self.doc.results[s.current] = (s.robot, s.trajectory, out.result)
+        self._show_outcome(out)
+
+    def set_time(self, t):
+        self.plots.set_time(t)
+        self.view3d.set_time(t)
+
+    def _problem_activated(self, p):
+        if p is not None and p.module is not None and p.module < len(self.doc.robot.modules):
+            self.assembly.select(MODULE, p.module)
+            self.docks["parameters"].raise_()
+            field = self.param_form.fields.get(p.parameter)
+            if field is not None:
+                self.param_form.ensureWidgetVisible(field)
+                field.setFocus()
+
+    # window
+    def _title(self):
+        name = getattr(self.doc.robot, "name", "robot")
+        path = self.doc.path or "untitled"
+        self.setWindowTitle(f"{name} — {path} [*] — MBMAP")
+        self.setWindowModified(self.doc.dirty)
+        self.status.set_modified(self.doc.dirty)
+
+    def closeEvent(self, event):
+        if not self.files.maybe_save():
+            event.ignore()
+            return
+        self.service.cancel()
+        self.service.wait(5000)
+        self.save_layout()
+        event.accept()
