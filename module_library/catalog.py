@@ -98,7 +98,8 @@ def puma560_from_dh(links=PUMA560_DH, name="PUMA 560") -> RobotSpec:
           **_body_params("body3", *_link(L[5], (0, 0, 0), np.eye(3)))}
     modules = (ModuleSpec("base_revolute", m1), ModuleSpec("elbow_revolute", m2),
                ModuleSpec("elbow_revolute", m3), ModuleSpec("wrist", m4))
-    conns = tuple(tuple(euler_xyz_from_matrix(c)) for c in (c1, c2, c3))
+    conns = tuple(tuple(float(a) if abs(a) > 1e-12 else 0.0 for a in euler_xyz_from_matrix(c))
+                  for c in (c1, c2, c3))
     return RobotSpec(modules, conns, name=name)
 
 
