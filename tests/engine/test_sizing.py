@@ -1,0 +1,44 @@
+"""Sizing figures and payload capacity, against hand-computed values."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from engine.dynamics import inverse_dynamics
+from engine.errors import MBMAPError
+from engine.model import Payload
+from engine.sizing import actuator_figures, load_figures, payload_capacity
+from module_library import ModuleSpec, RobotSpec
+
+
+def test_actuator_figures_of_a_sine():
+    t = np.linspace(0, 1, 100001)
+    effort = np.column_stack([3 * np.sin(2 * np.pi * t), np.ones_like(t)])
+    qd = np.column_stack([np.sin(2 * np.pi * t), -2 * np.ones_like(t)])
+    f = actuator_figures(t, effort, qd, effort_limits=[2.5, 5.0], speed_limits=[2.0, 1.0])
+    assert np.allclose(f["peak_effort"], [3, 1]) and abs(f["peak_effort_time"][0] - 0.25) < 1e-4
+    assert np.allclose(f["rms_effort"], [3 / np.sqrt(2), 1], rtol=1e-4)
+    assert np.allclose(f["energy_net"], [1.5, -2.0], rtol=1e-6)        # ∫ 3 sin² = 1.5
+    assert np.allclose(f["energy_drawn"], [1.5, 0.0], atol=1e-9)
+    assert [(x["joint"], x["kind"]) for x in f["flags"]] == [(0, "effort"), (1, "speed")]
+
+
+def test_load_figures():
+    t = np.array([0.0, 1.0, 2.0])
+    pin = np.array([[[3.0, 4.0]], [[0.0, 1.0]], [[6.0, 8.0]]])
+    f = load_figures(t, pin, np.zeros((3, 2, 3)), np.ones((3, 2, 3)))
+    assert f["peak_pin_force"][0] == 10.0 and f["peak_pin_force_time"][0] == 2.0
+    assert np.allclose(f["peak_interface_moment"], np.sqrt(3))
+
+
+def test_payload_capacity_of_a_horizontal_arm():
+    """An elbow arm held horizontal: the joint carries m g L for a payload at L; with the
+    arm's own gravity effort tau0, capacity = (limit − |tau0|) / (g L)."""
+    spec = RobotSpec((ModuleSpec("elbow_revolute", {"h_j": 0.0, "L_out": 0.5}),))
+    q = np.array([[np.pi / 2]])                 # arm along +x
+    tau0 = abs(inverse_dynamics(spec.build(), q, 0 * q, 0 * q)[0, 0])
+    unit = replace(spec, payload=Payload(mass=1.0)).build()
+    cap = payload_capacity(spec.build(), unit, q, [tau0 + 9.81 * 0.5 * 3.0])
+    assert cap["mass"] == pytest.approx(3.0, rel=1e-12) and cap["joint"] == 0
+    with pytest.raises(MBMAPError, match="no payload can be held"):
+        payload_capacity(spec.build(), unit, q, [tau0 / 2])
