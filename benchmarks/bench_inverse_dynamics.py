@@ -25,6 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from engine.dynamics import inverse_dynamics, evaluate_chunk  # noqa: E402
 from module_library import ModuleSpec, RobotSpec  # noqa: E402
 from module_library.catalog import puma560_from_dh, t3_776  # noqa: E402
+from benchmarks.timing import best_of  # noqa: E402
 
 
 def motion(n, k, seed=0):
@@ -32,15 +33,6 @@ def motion(n, k, seed=0):
     t = np.linspace(0, 10, n)[:, None]
     A, w, ph = rng.uniform(0.2, 0.5, k), rng.uniform(1, 3, k), rng.uniform(0, 6, k)
     return (A * np.sin(w * t + ph), A * w * np.cos(w * t + ph), -A * w * w * np.sin(w * t + ph))
-
-
-def best_of(fn, repeat=5):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def bench_puma(n):

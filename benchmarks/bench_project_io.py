@@ -21,27 +21,17 @@ import sys
 import tempfile
 import time
 
-import importlib.util
 
 import h5py
 import numpy as np
 
-if importlib.util.find_spec("projects") is None:      # run from a source tree: python benchmarks/...
-    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the repo root
 
 from engine.evaluate import evaluate  # noqa: E402
 from module_library.catalog import t3_776  # noqa: E402
 from projects import h5file  # noqa: E402
 from projects.project import Project, TrajectorySpec  # noqa: E402
-
-
-def _best(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+from benchmarks.timing import best_of as _best  # noqa: E402
 
 
 def main(argv=None) -> int:
