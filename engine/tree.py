@@ -182,10 +182,12 @@ def inertial_wrench(model: Model, b: int, w, wd, a):
         ac = a + pl.SC[b] @ wd
         ac += cross(w, pl.SC[b] @ w)
         F = m * ac
-    if pl.diagonal_inertia[b]:
-        d = np.diag(I)[:, None]
-        N = d * wd
-        N += cross(w, d * w)
+    if pl.diagonal_inertia[b]:      # Euler's equations: (ω × Iω)_x = (Iz − Iy) ω_y ω_z, ...
+        ix, iy, iz = np.diag(I)
+        N = np.empty_like(wd)
+        N[0] = ix * wd[0] + (iz - iy) * (w[1] * w[2])
+        N[1] = iy * wd[1] + (ix - iz) * (w[2] * w[0])
+        N[2] = iz * wd[2] + (iy - ix) * (w[0] * w[1])
     else:
         N = I @ wd
         N += cross(w, I @ w)
