@@ -29,8 +29,8 @@ def check_motion(model: Model, q, qd, qdd):
         if a.ndim != 2 or a.shape[1] != model.n_active:
             raise MBMAPError(f"{name}: expected shape (N, {model.n_active}) for the robot's "
                              f"{model.n_active} active joints, got {a.shape}")
-        bad = ~np.all(np.isfinite(a), axis=1)
-        if bad.any():
+        if not np.isfinite(a).all():
+            bad = ~np.all(np.isfinite(a), axis=1)
             raise MBMAPError(f"{name}: not finite at sample {int(np.nonzero(bad)[0][0])}")
         out.append(a)
     if not out[0].shape == out[1].shape == out[2].shape:

@@ -54,8 +54,8 @@ def plan(model: Model) -> _Plan:
         at_origin=np.array([not np.any(x) for x in model.position], dtype=bool),
         massive=(model.mass > 0) | np.any(model.inertia != 0, axis=(1, 2)),
         com_at_origin=~np.any(model.com != 0, axis=1),
-        diagonal_inertia=np.array([np.array_equal(I, np.diag(np.diag(I))) for I in model.inertia],
-                                  dtype=bool))
+        diagonal_inertia=np.array([np.abs(I - np.diag(np.diag(I))).max() <= 1e-15 * np.abs(I).max()
+                                   for I in model.inertia], dtype=bool))
     object.__setattr__(model, "_plan", p)
     return p
 
