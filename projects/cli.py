@@ -1,4 +1,4 @@
-"""The `mbmap` command line: new, run, info, export, import-csv, gui.
+"""The `mbmap` command line: new, run, info, export, import-csv, compare, gui.
 
 Exit codes: 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable file, bad
 arguments), with one line on stderr naming what is wrong and where; 1 internal failure (a bug:
@@ -75,6 +75,19 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--name", default=None, help="trajectory name (default: the CSV file's stem)")
     s.add_argument("--force", action="store_true", help="replace a trajectory of that name")
     s.set_defaults(func=_cmd_import_csv)
+
+    s = sub.add_parser("compare", help="the same task on several candidate robots, sizing "
+                       "figures side by side")
+    s.add_argument("candidates", nargs="+", metavar="CANDIDATE",
+                   help='a module sequence ("2 8 5"), an example name, a robot .json or a '
+                   'project .h5')
+    s.add_argument("--points", metavar="POINTS.csv",
+                   help="tool points x, y, z [m] to visit in order (default: the first "
+                   "candidate's default tool path)")
+    s.add_argument("--duration", type=float, default=None, metavar="S",
+                   help="time to visit the tool points [s] (default 2)")
+    s.add_argument("--csv", metavar="OUT.csv", help="also write the figures as CSV")
+    s.set_defaults(func=_cmd_compare)
 
     s = sub.add_parser("gui", help="open the desktop app")
     s.add_argument("project", nargs="?", metavar="PROJECT")
@@ -219,6 +232,42 @@ def _cmd_import_csv(args) -> int:
     save_project(project, args.project)
     print(f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
           f"{traj.duration:g} s)")
+    return EXIT_OK
+
+
+def _candidate(text):
+    """(label, RobotSpec) from a module sequence, example name, robot JSON or project file."""
+    from module_library.catalog import EXAMPLES
+    from module_library.robot import RobotSpec
+
+    from . import robot_json
+    from .h5file import load_project
+    if text.endswith(".json"):
+        return text, robot_json.load(text)
+    if text.endswith(".h5"):
+        return text, load_project(text).robot
+    if text in EXAMPLES:
+        return text, EXAMPLES[text]()
+    try:
+        return text, RobotSpec.from_sequence(text)
+    except MBMAPError as exc:
+        raise type(exc)(f"candidate {text!r}: {exc}") from None
+
+
+def _cmd_compare(args) -> int:
+    import dataclasses as dc
+
+    from . import compare
+    candidates = [_candidate(c) for c in args.candidates]
+    task = compare.read_tool_points(args.points) if args.points else None
+    if task is not None and args.duration is not None:
+        task = dc.replace(task, duration=args.duration)
+    if args.duration is not None and not args.duration > 0:
+        raise MBMAPError(f"--duration must be > 0 s, got {args.duration}")
+    rows = compare.compare(candidates, task)
+    print(compare.table(rows))
+    if args.csv:
+        compare.write_csv(rows, args.csv)
     return EXIT_OK
 
 
