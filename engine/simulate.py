@@ -43,18 +43,22 @@ class ActiveDynamics:
         self.last_residual = 0.0
 
     def terms(self, q, qd):
-        """(M (k, k), h (k,)) at one state: M qdd + h = effort."""
+        """(M (k, k), h (k,)) at one state: M qdd + h = effort. One batched evaluation of k + 2
+        samples at q: unit accelerations (giving M e_j + g), the actual rates (h), and rest (g)."""
         k = self.model.n_active
-        Q = np.repeat(q[None], k, axis=0)
-        M_out = evaluate_chunk(self.model, Q, np.zeros((k, k)), np.eye(k), None,
-                               reactions=False, gravity=False, external=False, warm=self.warm)
-        h_out = evaluate_chunk(self.model, q[None], qd[None], np.zeros((1, k)), self.base,
-                               reactions=False, warm=self.warm)
-        closure = h_out.get("closure")
+        Q = np.repeat(q[None], k + 2, axis=0)
+        QD = np.zeros((k + 2, k))
+        QD[k] = qd
+        QDD = np.zeros((k + 2, k))
+        QDD[:k] = np.eye(k)
+        out = evaluate_chunk(self.model, Q, QD, QDD, self.base, reactions=False, warm=self.warm)
+        closure = out.get("closure")
         if closure is not None:
             self.warm = closure.last
             self.last_residual = float(max(mc.residual.max() for mc in closure.modules))
-        return M_out["tau"].T + np.diag(self.rotor), h_out["tau"][0] + self.friction(qd)
+        tau = out["tau"]
+        M = (tau[:k] - tau[k + 1]).T + np.diag(self.rotor)
+        return M, tau[k] + self.friction(qd)
 
     def friction(self, qd):
         """Joint-side friction efforts, same shape as qd."""
