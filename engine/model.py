@@ -8,7 +8,7 @@ active joints first (module order, then the module's own order), then all passiv
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -128,7 +128,6 @@ class Model:
     tool_force: np.ndarray      # (3,) applied to the tool, tool frame [N]
     tool_moment: np.ndarray     # (3,) about the tool point, tool frame [N m]
     payload_body: int           # -1 when there is no payload body
-    children: tuple = field(default=())
 
     @property
     def n_bodies(self) -> int:
@@ -232,7 +231,6 @@ def assemble(structures, connections=None, *, base: Placement = Placement(),
     for b in range(nb - 1, -1, -1):  # a body whose descendants need motion needs it too
         if needs[b] and parent[b] >= 0:
             needs[parent[b]] = True
-    children = tuple(tuple(int(c) for c in np.nonzero(parent == b)[0]) for b in range(nb))
 
     modules = []
     for st, glob, roots, ib, ip, ir in infos_partial:
@@ -282,4 +280,4 @@ def assemble(structures, connections=None, *, base: Placement = Placement(),
         tool_rotation=frozen(tool_rot_on_body),
         tool_force=frozen(np.asarray(payload.force, dtype=float)),
         tool_moment=frozen(np.asarray(payload.moment, dtype=float)),
-        payload_body=payload_body, children=children)
+        payload_body=payload_body)

@@ -72,6 +72,6 @@ def effort_model(model: Model) -> Model:
             sketch=tuple(model.sketch[b] for b in kept), radius=model.radius[kept],
             needs_motion=needs, tool_body=new_index[tool_carrier],
             tool_position=tP + tR @ model.tool_position, tool_rotation=tR @ model.tool_rotation,
-            payload_body=-1, children=())
+            payload_body=-1)
     object.__setattr__(model, "_effort_model", out)
     return out

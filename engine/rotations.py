@@ -40,17 +40,3 @@ def euler_xyz_from_matrix(R) -> np.ndarray:
         a = np.arctan2(R[2, 1], R[1, 1])
         c = 0.0
     return np.array([a, b, c])
-
-
-def skew(v) -> np.ndarray:
-    """Cross-product matrix: skew(v) @ w == v × w. (3,) -> (3, 3)."""
-    x, y, z = (float(e) for e in v)
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-
-
-def transform(position, rotation) -> np.ndarray:
-    """Homogeneous 4×4 from a position (3,) and rotation (3, 3)."""
-    T = np.eye(4)
-    T[:3, :3] = rotation
-    T[:3, 3] = position
-    return T
