@@ -11,52 +11,86 @@ from .errors import MBMAPError
 from .model import Model
 
 
-def _peak(x, t):
-    """(peak |x| (...), time of the peak (...)) over samples (axis 0)."""
-    i = np.argmax(np.abs(x), axis=0)
-    return np.take_along_axis(np.abs(x), i[None], 0)[0], t[i]
+class SizingAccumulator:
+    """Sizing figures gathered chunk by chunk (bounded memory for long trajectories): feed
+    `update(t, effort, qd, pin_force, interface_force, interface_moment)` with consecutive
+    chunks (samples first), then read `figures()`. Peaks are magnitudes, each with its time."""
+
+    def __init__(self):
+        self._peaks = {}          # name -> (peak (…,), time (…,))
+        self._sq = {}             # name -> sum of squares
+        self._energy = None       # (drawn, net)
+        self._n = 0
+        self._last = None         # (t, power) of the previous chunk's last sample
+
+    def _peak(self, name, values, t):
+        mag = np.abs(values)
+        i = np.argmax(mag, axis=0)
+        peak = np.take_along_axis(mag, i[None], 0)[0]
+        when = t[i]
+        if name in self._peaks:
+            old, old_t = self._peaks[name]
+            better = peak > old
+            peak, when = np.where(better, peak, old), np.where(better, when, old_t)
+        self._peaks[name] = (peak, when)
+
+    def update(self, t, effort, qd, pin_force, interface_force, interface_moment):
+        t = np.asarray(t, float)
+        if not len(t):
+            return
+        power = effort * qd
+        for name, values in (("effort", effort), ("speed", qd), ("power", power),
+                             ("pin_force", np.linalg.norm(pin_force, axis=-1)),
+                             ("interface_force", np.linalg.norm(interface_force, axis=-1)),
+                             ("interface_moment", np.linalg.norm(interface_moment, axis=-1))):
+            self._peak(name, values, t)
+        for name, values in (("effort", effort), ("power", power)):
+            self._sq[name] = self._sq.get(name, 0.0) + np.sum(values ** 2, axis=0)
+        tt, pp = t, power
+        if self._last is not None:          # the trapezoid across the chunk boundary
+            tt, pp = np.concatenate([[self._last[0]], t]), np.concatenate([self._last[1][None], power])
+        drawn = np.trapezoid(np.maximum(pp, 0.0), tt, axis=0) if len(tt) > 1 else 0.0 * pp[0]
+        net = np.trapezoid(pp, tt, axis=0) if len(tt) > 1 else 0.0 * pp[0]
+        self._energy = (drawn, net) if self._energy is None else (self._energy[0] + drawn,
+                                                                  self._energy[1] + net)
+        self._last = (t[-1], power[-1])
+        self._n += len(t)
+
+    def figures(self, *, effort_limits=None, speed_limits=None) -> dict:
+        """Per actuator (n_a,): peak_effort, rms_effort, peak_speed, peak_power, rms_power,
+        energy_drawn (∫ max(P, 0) dt) and energy_net (∫ P dt) [J]; per cut (n_cut,)
+        peak_pin_force; per module (n_mod,) peak_interface_force / _moment; each peak with a
+        `_time`; `flags`: every limit exceeded (joint index, kind, peak, limit, time)."""
+        if self._n < 2:
+            raise MBMAPError("sizing figures need at least two samples")
+        out = {}
+        for name, key in (("effort", "peak_effort"), ("speed", "peak_speed"), ("power", "peak_power"),
+                          ("pin_force", "peak_pin_force"), ("interface_force", "peak_interface_force"),
+                          ("interface_moment", "peak_interface_moment")):
+            out[key], out[key + "_time"] = self._peaks[name]
+        out["rms_effort"] = np.sqrt(self._sq["effort"] / self._n)
+        out["rms_power"] = np.sqrt(self._sq["power"] / self._n)
+        out["energy_drawn"], out["energy_net"] = self._energy
+        flags = []
+        for kind, limits, key in (("effort", effort_limits, "peak_effort"),
+                                  ("speed", speed_limits, "peak_speed")):
+            if limits is None:
+                continue
+            limits = np.asarray(limits, float)
+            for j in np.nonzero(out[key] > limits)[0]:
+                flags.append({"joint": int(j), "kind": kind, "peak": float(out[key][j]),
+                              "limit": float(limits[j]), "time": float(out[key + "_time"][j])})
+        out["flags"] = flags
+        return out
 
 
-def actuator_figures(t, effort, qd, *, effort_limits=None, speed_limits=None) -> dict:
-    """Per actuator (n_a,): peak and RMS effort, peak speed, peak and RMS power, energy drawn
-    (∫ max(P, 0) dt, no regeneration) and net energy (∫ P dt) [J] over the trajectory, each
-    peak with its time; `flags` lists every limit exceeded (joint index, kind, peak, limit, t)."""
-    t = np.asarray(t, float)
-    if len(t) < 2:
-        raise MBMAPError("sizing figures need at least two samples")
-    power = effort * qd
-    out = {}
-    out["peak_effort"], out["peak_effort_time"] = _peak(effort, t)
-    out["rms_effort"] = np.sqrt(np.mean(effort ** 2, axis=0))
-    out["peak_speed"], out["peak_speed_time"] = _peak(qd, t)
-    out["peak_power"], out["peak_power_time"] = _peak(power, t)
-    out["rms_power"] = np.sqrt(np.mean(power ** 2, axis=0))
-    out["energy_drawn"] = np.trapezoid(np.maximum(power, 0.0), t, axis=0)
-    out["energy_net"] = np.trapezoid(power, t, axis=0)
-    flags = []
-    for kind, limits, peak, when in (("effort", effort_limits, out["peak_effort"], out["peak_effort_time"]),
-                                     ("speed", speed_limits, out["peak_speed"], out["peak_speed_time"])):
-        if limits is None:
-            continue
-        limits = np.asarray(limits, float)
-        for j in np.nonzero(peak > limits)[0]:
-            flags.append({"joint": int(j), "kind": kind, "peak": float(peak[j]),
-                          "limit": float(limits[j]), "time": float(when[j])})
-    out["flags"] = flags
-    return out
-
-
-def load_figures(t, pin_force, interface_force, interface_moment) -> dict:
-    """Peak pin force per cut (n_cut,) [N or N m], peak interface force and moment per module
-    (n_mod,) [N, N m], magnitudes, each with its time."""
-    t = np.asarray(t, float)
-    out = {}
-    out["peak_pin_force"], out["peak_pin_force_time"] = _peak(np.linalg.norm(pin_force, axis=-1), t)
-    out["peak_interface_force"], out["peak_interface_force_time"] = _peak(
-        np.linalg.norm(interface_force, axis=-1), t)
-    out["peak_interface_moment"], out["peak_interface_moment_time"] = _peak(
-        np.linalg.norm(interface_moment, axis=-1), t)
-    return out
+def sizing_figures(result, *, effort_limits=None, speed_limits=None) -> dict:
+    """SizingAccumulator.figures of a whole in-memory result (engine.evaluate.Result or a dict
+    of its arrays)."""
+    acc = SizingAccumulator()
+    acc.update(*(result[k] for k in ("time", "effort", "qd", "pin_force", "interface_force",
+                                     "interface_moment")))
+    return acc.figures(effort_limits=effort_limits, speed_limits=speed_limits)
 
 
 def payload_capacity(model_without: Model, model_unit: Model, q, effort_limits) -> dict:

@@ -20,7 +20,7 @@ from engine.errors import MBMAPError
 from engine.evaluate import evaluate
 from engine.ik import inverse_kinematics
 from engine.measures import joint_ranges, tool_kinematics
-from engine.sizing import actuator_figures, load_figures
+from engine.sizing import sizing_figures
 
 from .atomic import atomic_path
 from .trajectory_spec import default_trajectory_spec
@@ -80,17 +80,14 @@ def evaluate_candidate(spec, label: str, task=None, *, effort_limits=None) -> di
         traj = task.generate(model, "task")
     base = None if spec.base_motion.is_still else spec.base_motion
     res = evaluate(model, traj.t, traj.q, traj.qd, traj.qdd, base)
-    act = actuator_figures(res["time"], res["effort"], res["qd"], effort_limits=effort_limits)
-    loads = load_figures(res["time"], res["pin_force"], res["interface_force"],
-                         res["interface_moment"])
-    figures = {**act, **loads}
+    figures = sizing_figures(res, effort_limits=effort_limits)
     row = {"label": label, "robot": spec.name, "n_active": model.n_active}
     for key, _ in FIGURES:
         values = figures[key]
         row[key] = float(np.max(values)) if np.size(values) else 0.0
     row["energy_drawn"] = float(np.sum(figures["energy_drawn"]))
     row["per_actuator_peak_effort"] = [float(x) for x in figures["peak_effort"]]
-    row["flags"] = act["flags"]
+    row["flags"] = figures["flags"]
     return row
 
 

@@ -18,6 +18,9 @@ from engine.errors import ProjectFileError
 from engine.evaluate import RESULT_FIELDS, Result, joint_units, labels, result_shapes
 from engine.model import PRISMATIC, Model
 
+from engine.sizing import SizingAccumulator
+
+from . import h5sizing
 from .project import ResultInfo
 from .version import MBMAP_VERSION
 
@@ -139,6 +142,7 @@ class ResultWriter:
             d = g.create_dataset(field, shape=full, dtype="f8", **opts)
             d.attrs.update(attrs)
             self.datasets[field] = d
+        self.sizing = SizingAccumulator()
 
     @classmethod
     def for_model(cls, parent, name, model: Model, n_samples, *, fingerprint, jacobian=False):
@@ -158,8 +162,10 @@ class ResultWriter:
                                    f"{(sl.stop - sl.start, *d.shape[1:])}")
             if a.size:
                 d[sl] = a
+        h5sizing.gather(self.sizing, arrays)
 
     def finish(self, seconds: float = 0.0) -> ResultInfo:
+        h5sizing.write(self.group, self.sizing)
         self.group.attrs["seconds"] = float(seconds)
         self.group.attrs["complete"] = 1
         return ResultInfo(self.group.name.rsplit("/", 1)[-1], self.group.attrs["fingerprint"],

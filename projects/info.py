@@ -48,6 +48,33 @@ def _joint_lines(project: Project):
     return lines
 
 
+def _sizing_lines(path, name) -> list[str]:
+    """Peak and RMS effort, peak power and energy per actuator of a stored result."""
+    import h5py
+
+    from . import h5sizing
+    with h5py.File(path, "r") as f:
+        group = f["results"][name]
+        fig = h5sizing.read(group)
+        joints = [x.decode() if isinstance(x, bytes) else str(x)
+                  for x in np.atleast_1d(group.attrs.get("labels_active", []))]
+        units = [x.decode() if isinstance(x, bytes) else str(x)
+                 for x in np.atleast_1d(group.attrs.get("joint_units", []))]
+    if fig is None:
+        return []
+    out = []
+    for j, joint in enumerate(joints):
+        u = "N" if j < len(units) and units[j] == "m" else "N m"
+        out.append(f"    {joint}: peak {fig['peak_effort'][j]:.4g} {u} at t = "
+                   f"{fig['peak_effort_time'][j]:.4g} s, RMS {fig['rms_effort'][j]:.4g} {u}, "
+                   f"peak power {fig['peak_power'][j]:.4g} W, energy {fig['energy_drawn'][j]:.4g} J")
+    if len(fig.get("peak_pin_force", [])):
+        i = int(np.argmax(fig["peak_pin_force"]))
+        out.append(f"    largest pin force {fig['peak_pin_force'][i]:.4g} N at t = "
+                   f"{fig['peak_pin_force_time'][i]:.4g} s")
+    return out
+
+
 def describe(path) -> tuple[str, MBMAPError | None]:
     """(text, problem): problem is the MBMAPError of a robot that does not build, else None."""
     path = os.fspath(path)
@@ -73,6 +100,7 @@ def describe(path) -> tuple[str, MBMAPError | None]:
         version = "" if info.mbmap_version == MBMAP_VERSION else f", computed by MBMAP {info.mbmap_version}"
         lines.append(f"  {name}: {info.n_samples} samples, {len(info.fields)} arrays, {why}"
                      f"{version}, {info.created}")
+        lines += _sizing_lines(path, name)
     if not project.results:
         lines.append(f"  none (compute them with: mbmap run {path})")
     return "\n".join(lines), problem

@@ -7,28 +7,44 @@ import pytest
 from engine.dynamics import inverse_dynamics
 from engine.errors import MBMAPError
 from engine.model import Payload
-from engine.sizing import actuator_figures, load_figures, payload_capacity
+from engine.sizing import SizingAccumulator, payload_capacity, sizing_figures
 from module_library import ModuleSpec, RobotSpec
 
 
-def test_actuator_figures_of_a_sine():
-    t = np.linspace(0, 1, 100001)
+def _sine_result(n=100001):
+    t = np.linspace(0, 1, n)
     effort = np.column_stack([3 * np.sin(2 * np.pi * t), np.ones_like(t)])
     qd = np.column_stack([np.sin(2 * np.pi * t), -2 * np.ones_like(t)])
-    f = actuator_figures(t, effort, qd, effort_limits=[2.5, 5.0], speed_limits=[2.0, 1.0])
+    pin = np.zeros((n, 1, 2))
+    pin[:, 0, 0], pin[:, 0, 1] = 3 * t, 4 * t           # |F| = 5 t, peak 5 at t = 1
+    return {"time": t, "effort": effort, "qd": qd, "pin_force": pin,
+            "interface_force": np.zeros((n, 2, 3)), "interface_moment": np.ones((n, 2, 3))}
+
+
+def test_sizing_figures_of_a_sine():
+    f = sizing_figures(_sine_result(), effort_limits=[2.5, 5.0], speed_limits=[2.0, 1.0])
     assert np.allclose(f["peak_effort"], [3, 1]) and abs(f["peak_effort_time"][0] - 0.25) < 1e-4
     assert np.allclose(f["rms_effort"], [3 / np.sqrt(2), 1], rtol=1e-4)
     assert np.allclose(f["energy_net"], [1.5, -2.0], rtol=1e-6)        # ∫ 3 sin² = 1.5
     assert np.allclose(f["energy_drawn"], [1.5, 0.0], atol=1e-9)
     assert [(x["joint"], x["kind"]) for x in f["flags"]] == [(0, "effort"), (1, "speed")]
-
-
-def test_load_figures():
-    t = np.array([0.0, 1.0, 2.0])
-    pin = np.array([[[3.0, 4.0]], [[0.0, 1.0]], [[6.0, 8.0]]])
-    f = load_figures(t, pin, np.zeros((3, 2, 3)), np.ones((3, 2, 3)))
-    assert f["peak_pin_force"][0] == 10.0 and f["peak_pin_force_time"][0] == 2.0
+    assert f["peak_pin_force"][0] == pytest.approx(5.0) and f["peak_pin_force_time"][0] == 1.0
     assert np.allclose(f["peak_interface_moment"], np.sqrt(3))
+
+
+def test_chunked_figures_equal_whole():
+    """Figures gathered over uneven chunks equal those of the whole trajectory (1e-12)."""
+    r = _sine_result(10001)
+    whole = sizing_figures(r)
+    acc = SizingAccumulator()
+    edges = [0, 7, 1000, 1001, 5555, 10001]
+    for a, b in zip(edges[:-1], edges[1:]):
+        acc.update(*(r[k][a:b] for k in ("time", "effort", "qd", "pin_force",
+                                          "interface_force", "interface_moment")))
+    part = acc.figures()
+    for key, value in whole.items():
+        if key != "flags":
+            assert np.allclose(part[key], value, rtol=1e-12, atol=1e-15), key
 
 
 def test_payload_capacity_of_a_horizontal_arm():

@@ -1,0 +1,53 @@
+"""The sizing figures stored with every result, in its `sizing` subgroup: one small dataset per
+figure (per actuator, per cut or per module), each with its unit and description. They are
+gathered while the result is written (engine.sizing.SizingAccumulator), so long runs stay in
+bounded memory."""
+from __future__ import annotations
+
+import h5py
+import numpy as np
+
+from engine.errors import MBMAPError
+from engine.sizing import SizingAccumulator
+
+FIGURES = {
+    "peak_effort": ("joint effort", "largest |effort| of each actuator [N m or N]"),
+    "rms_effort": ("joint effort", "RMS effort of each actuator [N m or N]"),
+    "peak_speed": ("joint/s", "largest |joint velocity| [rad/s or m/s]"),
+    "peak_power": ("W", "largest |effort · velocity| of each actuator"),
+    "rms_power": ("W", "RMS power of each actuator"),
+    "energy_drawn": ("J", "∫ max(power, 0) dt per actuator (no regeneration)"),
+    "energy_net": ("J", "∫ power dt per actuator"),
+    "peak_pin_force": ("N", "largest |cut force| per loop cut (axis cuts: N m)"),
+    "peak_interface_force": ("N", "largest |force| at each module's input frame"),
+    "peak_interface_moment": ("N m", "largest |moment| at each module's input frame"),
+}
+INPUTS = ("time", "effort", "qd", "pin_force", "interface_force", "interface_moment")
+
+
+def gather(acc: SizingAccumulator, arrays: dict) -> None:
+    acc.update(*(np.asarray(arrays[k]) for k in INPUTS))
+
+
+def write(group: h5py.Group, acc: SizingAccumulator) -> None:
+    """Replace `group`'s sizing subgroup with the figures of `acc` (nothing for < 2 samples)."""
+    if "sizing" in group:
+        del group["sizing"]
+    try:
+        figures = acc.figures()
+    except MBMAPError:         # fewer than two samples: no figures to store
+        return
+    g = group.create_group("sizing")
+    for key, (unit, text) in FIGURES.items():
+        for name, desc in ((key, text), (key + "_time", "sample time of " + text.split(" [")[0])):
+            if name not in figures:
+                continue
+            d = g.create_dataset(name, data=np.asarray(figures[name], dtype=np.float64))
+            d.attrs.update({"unit": "s" if name.endswith("_time") else unit, "description": desc})
+
+
+def read(group: h5py.Group) -> dict | None:
+    """name -> array of the stored figures, or None if the result has none."""
+    if "sizing" not in group:
+        return None
+    return {k: np.asarray(v[()]) for k, v in group["sizing"].items()}
