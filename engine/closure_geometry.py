@@ -12,6 +12,7 @@ import numpy as np
 
 from .kinematics import chain_poses
 from .model import FIXED, PRISMATIC, REVOLUTE
+from .smallmat import block_lower_inverse, inverse
 from .structure import ModuleStructure
 
 _KIND = {"fixed": FIXED, "revolute": REVOLUTE, "prismatic": PRISMATIC}
@@ -169,6 +170,23 @@ def bias(st: ModuleStructure, ch: Chain, geo: Geometry, qd: np.ndarray) -> np.nd
     return out
 
 
+def passive_blocks(st: ModuleStructure, ch: Chain):
+    """Loops that can be solved one after another: [(rows, passive columns)] with each cut's
+    two rows depending only on its own two passive joints and those of earlier cuts, or None.
+    Column indices count passive coordinates (0 = first passive)."""
+    k = len(st.active_joints)
+    assigned, blocks = set(), []
+    for c, cut in enumerate(st.cuts):
+        deps = {int(ch.coord[j]) - k for body in (cut.body_a, cut.body_b)
+                for j in ch.ancestors[body] if ch.coord[j] >= k}
+        new = sorted(deps - assigned)
+        if len(new) != 2:
+            return None
+        assigned.update(new)
+        blocks.append(([2 * c, 2 * c + 1], new))
+    return blocks if len(blocks) > 1 else None
+
+
 class GeneralClosure:
     """The closure kernel for any module: cut residuals, Jacobian and bias from chain poses.
     Outputs are samples last: residual (m, n), Jacobian (m, n_coord, n), bias (m, n)."""
@@ -177,6 +195,13 @@ class GeneralClosure:
         self.st, self.ch = st, chain(st)
         self.scale = self.ch.scale
         self._last = (None, None)
+        self.blocks = passive_blocks(st, self.ch)
+
+    def inverse(self, Jp):
+        """(J_p⁻¹ (m, m, n), det (n,)), by blocks where the loops are solvable one by one."""
+        if self.blocks is not None:
+            return block_lower_inverse(Jp, self.blocks)
+        return inverse(Jp)
 
     def evaluate(self, q):
         """(residual, Jacobian) at module coordinates q (n, n_coord)."""

@@ -18,7 +18,7 @@ import numpy as np
 from .errors import AssemblyError, ConditioningWarning, SingularityError
 from .model import Model, ModuleInfo
 from .planar_closure import closure_kernel
-from .smallmat import condition_1norm, inverse, matmul, matvec
+from .smallmat import condition_1norm, matmul, matvec
 
 NEWTON_TOL = 1e-12          # closure residual [m, or rad for axis cuts], scaled by module size
 NEWTON_MAX_ITER = 30
@@ -87,7 +87,7 @@ def _newton(kernel, info, qa, qp, times, index=None, strict=True):
         todo = ~(err <= tol) & ~failed
         if not todo.any() or it == NEWTON_MAX_ITER:
             break
-        inv, det = inverse(jac[:, k:][:, :, todo])
+        inv, det = kernel.inverse(jac[:, k:][:, :, todo])
         singular = ~np.all(np.isfinite(inv), axis=(0, 1))
         if singular.any():
             failed[np.nonzero(todo)[0][singular]] = True
@@ -114,7 +114,7 @@ def _predict(kernel, qa_from, qp_from, qa_to):
     """First-order prediction of passive positions (n, m) at qa_to from a solved pose."""
     k = qa_from.shape[1]
     _, jac = kernel.evaluate(np.concatenate([qa_from, qp_from], axis=1))
-    inv, _ = inverse(jac[:, k:])
+    inv, _ = kernel.inverse(jac[:, k:])
     return qp_from - matvec(matmul(inv, jac[:, :k]), (qa_to - qa_from).T).T
 
 
@@ -182,7 +182,7 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
     q_mod, res, jac, it, closed = _newton(kernel, info, qa_n, guess, times, strict=strict)
     qp = q_mod[:, k:]
     Jp = jac[:, k:]
-    Jp_inv, _ = inverse(Jp)
+    Jp_inv, _ = kernel.inverse(Jp)
     cond = condition_1norm(Jp, Jp_inv)
     valid = closed & (cond < COND_FAIL)
     if not strict:

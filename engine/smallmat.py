@@ -29,6 +29,30 @@ def inverse(J: np.ndarray):
     return inv, det
 
 
+def block_lower_inverse(J: np.ndarray, blocks) -> tuple:
+    """Inverse (m, m, n) of J (m, m, n) whose rows and columns split into blocks (`blocks`: a
+    list of (row indices, column indices), in order) with J[block i, block j] = 0 for j > i:
+    X_ii = J_ii⁻¹, X_ij = −J_ii⁻¹ Σ_{j ≤ k < i} J_ik X_kj. Returns (inverse, det)."""
+    n = J.shape[2]
+    X = np.zeros_like(J)
+    det = np.ones(n)
+    inv_diag = []
+    for i, (ri, ci) in enumerate(blocks):
+        Jii = J[np.ix_(ri, ci)]
+        inv_ii, d = inverse(Jii)
+        inv_diag.append(inv_ii)
+        det = det * d
+        X[np.ix_(ci, ri)] = inv_ii
+        for j in range(i):
+            rj = blocks[j][0]
+            acc = 0.0
+            for k in range(j, i):
+                ck, rk = blocks[k][1], blocks[k][0]
+                acc = acc + matmul(J[np.ix_(ri, ck)], X[np.ix_(ck, rj)])
+            X[np.ix_(ci, rj)] = -matmul(inv_ii, acc)
+    return X, det
+
+
 def _adjugate4(a):
     s0 = a[0, 0] * a[1, 1] - a[1, 0] * a[0, 1]
     s1 = a[0, 0] * a[1, 2] - a[1, 0] * a[0, 2]

@@ -183,3 +183,20 @@ def test_near_singular_pose_warns():
     q = np.radians(np.linspace(80, 89.9999, 11))[:, None]
     with pytest.warns(ConditioningWarning, match=r"1_parallel_elbow.*t = 1 s"):
         evaluate(model, t, q, 0 * q, 0 * q)
+
+
+def test_block_inverse_for_loops_solved_one_after_another():
+    """The seven-bar's passive Jacobian is block lower-triangular (loop E, then loop H): the
+    block inverse equals the full one (1e-12 relative)."""
+    from engine.planar_closure import closure_kernel
+    from engine.smallmat import inverse
+    model = RobotSpec((ModuleSpec("seven_bar"),)).build()
+    kernel = closure_kernel(model.modules[0].structure)
+    assert kernel.blocks == [([0, 1], [0, 1]), ([2, 3], [2, 3])]
+    q = np.concatenate([np.zeros((5, 2)), model.modules[0].structure.assembly_guess(np.zeros((5, 2)))], axis=1)
+    _, jac = kernel.evaluate(q)
+    Jp = jac[:, 2:]
+    assert np.abs(Jp[0:2, 2:4]).max() == 0
+    X, _ = kernel.inverse(Jp)
+    Y, _ = inverse(Jp)
+    assert np.abs(X - Y).max() <= 1e-12 * np.abs(Y).max()
