@@ -58,12 +58,15 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("project", metavar="PROJECT")
     s.set_defaults(func=_cmd_info)
 
-    s = sub.add_parser("export", help="results to CSV or HDF5, robot to JSON")
+    s = sub.add_parser("export", help="results to CSV or HDF5, robot to JSON or URDF")
     s.add_argument("project", metavar="PROJECT")
     dst = s.add_mutually_exclusive_group(required=True)
     dst.add_argument("--csv", metavar="OUT.csv", help="one result as CSV")
     dst.add_argument("--h5", metavar="OUT.h5", help="results only, as a standalone HDF5 file")
     dst.add_argument("--robot-json", metavar="OUT.json", help="the robot description")
+    dst.add_argument("--urdf", metavar="OUT.urdf",
+                     help="the robot as URDF (closed loops: the open tree, cut frames and "
+                     "OUT.urdf.loops.json)")
     s.add_argument("--result", "-r", metavar="NAME",
                    help="which result (default: 'default' or the only one)")
     s.add_argument("--fields", metavar="A,B,...", help="CSV: only these arrays (time is always first)")
@@ -191,13 +194,17 @@ def _same_file(a, b) -> bool:
 
 def _cmd_export(args) -> int:
     from . import csv_io, h5file, robot_json
-    out = args.csv or args.h5 or args.robot_json
+    out = args.csv or args.h5 or args.robot_json or args.urdf
     if _same_file(out, args.project):
         raise ProjectFileError(f"{out}: is the project file itself; choose another output file")
     project = h5file.load_project(args.project)
     if args.robot_json:
         robot_json.save(project.robot, out)
         _out(args, f"{out}: robot description '{project.robot.name}'")
+    elif args.urdf:
+        from .urdf import export_urdf
+        written = export_urdf(project.robot.build(), out, project.robot.name)
+        _out(args, f"{', '.join(written)}: robot '{project.robot.name}' as URDF")
     elif args.h5:
         names = h5file.export_results(args.project, out, None if args.result is None else [args.result])
         _out(args, f"{out}: results {', '.join(names)}")
