@@ -42,3 +42,17 @@ def forward_acceleration(model: Model, q, qd, tau, base: BaseMotion | None = Non
     M = mass_matrix(model, q)
     h = bias_forces(model, q, qd, base)
     return np.linalg.solve(M, (np.asarray(tau, float) - h)[:, :, None])[:, :, 0]
+
+
+def tree_mass_matrix(model: Model, q_tree) -> np.ndarray:
+    """Mass matrix of the open tree (N, n_tree, n_tree) at tree coordinates q_tree
+    (N, n_tree), passive joints as if free (loops cut)."""
+    from .tree import backward, forward
+    q_tree = np.ascontiguousarray(q_tree, dtype=float).reshape(-1, model.n_tree)
+    n, k = q_tree.shape
+    Q = np.repeat(q_tree, k, axis=0).T                        # (k, n·k): sample-major
+    QDD = np.tile(np.eye(k), (n, 1)).T
+    a0 = np.zeros((3, n * k))
+    motion = forward(model, Q, np.zeros_like(Q), QDD, None, None, a0)
+    tau = backward(model, motion, n * k, external=False, interfaces=False).tau
+    return tau.T.reshape(n, k, k).transpose(0, 2, 1)

@@ -58,12 +58,14 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("project", metavar="PROJECT")
     s.set_defaults(func=_cmd_info)
 
-    s = sub.add_parser("export", help="results to CSV or HDF5, robot to JSON or URDF")
+    s = sub.add_parser("export", help="results to CSV or HDF5, robot to JSON, URDF or MJCF")
     s.add_argument("project", metavar="PROJECT")
     dst = s.add_mutually_exclusive_group(required=True)
     dst.add_argument("--csv", metavar="OUT.csv", help="one result as CSV")
     dst.add_argument("--h5", metavar="OUT.h5", help="results only, as a standalone HDF5 file")
     dst.add_argument("--robot-json", metavar="OUT.json", help="the robot description")
+    dst.add_argument("--mjcf", metavar="OUT.xml",
+                     help="the robot as MJCF (MuJoCo), loops closed by equality constraints")
     dst.add_argument("--urdf", metavar="OUT.urdf",
                      help="the robot as URDF (closed loops: the open tree, cut frames and "
                      "OUT.urdf.loops.json)")
@@ -194,13 +196,17 @@ def _same_file(a, b) -> bool:
 
 def _cmd_export(args) -> int:
     from . import csv_io, h5file, robot_json
-    out = args.csv or args.h5 or args.robot_json or args.urdf
+    out = args.csv or args.h5 or args.robot_json or args.urdf or args.mjcf
     if _same_file(out, args.project):
         raise ProjectFileError(f"{out}: is the project file itself; choose another output file")
     project = h5file.load_project(args.project)
     if args.robot_json:
         robot_json.save(project.robot, out)
         _out(args, f"{out}: robot description '{project.robot.name}'")
+    elif args.mjcf:
+        from .mjcf import export_mjcf
+        export_mjcf(project.robot.build(), out, project.robot.name)
+        _out(args, f"{out}: robot '{project.robot.name}' as MJCF")
     elif args.urdf:
         from .urdf import export_urdf
         written = export_urdf(project.robot.build(), out, project.robot.name)
