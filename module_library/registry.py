@@ -24,6 +24,7 @@ BUILTIN = {
     "five_bar": "module_library.closed:FiveBar",
     "seven_bar": "module_library.closed:SevenBar",
     "spherical_parallel": "module_library.spherical:SphericalParallel",
+    "revolute": "module_library.general:RevoluteJoint",
 }
 
 _types: dict | None = None

@@ -38,6 +38,8 @@ def _parser() -> argparse.ArgumentParser:
     src = s.add_mutually_exclusive_group(required=True)
     src.add_argument("--modules", metavar="SEQ", help='module numbers or names, e.g. "2 8 5"')
     src.add_argument("--robot", metavar="ROBOT.json", help="a robot description (JSON)")
+    src.add_argument("--urdf", metavar="ROBOT.urdf",
+                     help="a serial URDF, imported as a chain of modules")
     src.add_argument("--example", metavar="NAME",
                      help="an example robot (t3_776, puma560, scara, five_bar_arm)")
     s.add_argument("--name", help="the robot's name")
@@ -119,6 +121,9 @@ def _robot_from(args):
             raise type(exc)(f"--modules {args.modules!r}: {exc}") from None
     if args.robot is not None:
         return robot_json.load(args.robot), args.robot
+    if getattr(args, "urdf", None) is not None:
+        from .urdf_import import robot_from_urdf
+        return robot_from_urdf(args.urdf), args.urdf
     if args.example not in EXAMPLES:
         raise ProjectFileError(f"--example: no example robot {args.example!r} "
                                f"(examples: {', '.join(EXAMPLES)})")

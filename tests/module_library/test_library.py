@@ -18,7 +18,7 @@ SEED_ORDER = ["constant_link", "prismatic", "base_revolute", "elbow_revolute", "
 
 def test_numbers_and_names():
     types = all_types()
-    assert list(types) == SEED_ORDER
+    assert list(types) == SEED_ORDER + ["revolute"]       # the seed's 0-9, then ours
     for number, name in enumerate(SEED_ORDER):
         assert lookup(number) is lookup(name) is lookup(str(number)) is types[name]
         assert types[name].number == number
@@ -29,7 +29,7 @@ def test_entry_point_group_lists_the_builtins():
     eps = {ep.name for ep in entry_points(group="mbmap.modules")}
     if not eps:
         pytest.skip("MBMAP is not installed (pip install -e .): no entry points to read")
-    assert set(SEED_ORDER) <= eps
+    assert set(SEED_ORDER) | {"revolute"} <= eps
 
 
 def test_registry_refuses_duplicates():
@@ -53,7 +53,7 @@ def test_schema_is_complete():
         assert {p.group for p in cls.parameters} == {"kinematic", "dynamic"}
 
 
-@pytest.mark.parametrize("name", SEED_ORDER)
+@pytest.mark.parametrize("name", SEED_ORDER + ["revolute"])
 def test_defaults_assemble_and_move_over_the_default_range(name):
     """Defaults give a realistic module that assembles across ±40 % of each joint's range."""
     cls = lookup(name)
