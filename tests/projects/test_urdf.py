@@ -11,7 +11,7 @@ pin = pytest.importorskip("pinocchio")
 
 from engine.dynamics import evaluate_chunk, inverse_dynamics  # noqa: E402
 from engine.evaluate import evaluate  # noqa: E402
-from engine.actuator_space import mass_matrix  # noqa: E402
+from engine.actuator_space import mass_matrix, tree_mass_matrix  # noqa: E402
 from module_library.catalog import puma560_from_dh, scara, t3_776  # noqa: E402
 from projects.cli import main  # noqa: E402
 from projects.urdf import export_urdf, link_name  # noqa: E402
@@ -89,12 +89,17 @@ def test_closed_chain_tree_and_cut_frames(tmp_path):
     loops = json.loads((tmp_path / "t3.urdf.loops.json").read_text())
     assert len(written) == 2 and [c["cut"] for c in loops["cuts"]] == ["E", "H"]
     assert "loop closure" in path.read_text()
-    pm, q_of, _, _ = load(path, model)
+    pm, q_of, _, order = load(path, model)
     pd = pm.createData()
     q = np.column_stack([np.linspace(-0.5, 0.5, 6)] * 6) * 0.5
     out = evaluate_chunk(model, q, 0 * q, 0 * q, None, reactions=False)
     res = evaluate(model, np.arange(6.0), q, 0 * q, 0 * q)
+    M_tree = tree_mass_matrix(model, out["q_tree"])
+    back = np.argsort(order)
     for k in range(6):
+        Mp = pin.crba(pm, pd, q_of(out["q_tree"][k]))
+        Mp = np.triu(Mp) + np.triu(Mp, 1).T
+        assert np.allclose(Mp[np.ix_(back, back)], M_tree[k], atol=1e-9 * np.abs(M_tree).max())
         pin.forwardKinematics(pm, pd, q_of(out["q_tree"][k]))
         pin.updateFramePlacements(pm, pd)
         for b, name in enumerate(model.body_names):
