@@ -366,7 +366,7 @@ def bad_arguments(d, t, mp):
     return ["run", _copy(t, d), "--fast"]
 
 
-@case("mbmap export", "one of the arguments --csv --h5 --robot-json is required")
+@case("mbmap export", "one of the arguments --csv --h5 --robot-json --mjcf --urdf is required")
 def export_without_target(d, t, mp):
     return ["export", _copy(t, d)]
 
