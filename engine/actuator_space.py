@@ -31,6 +31,14 @@ def bias_forces(model: Model, q, qd, base: BaseMotion | None = None, *,
                             chunk=chunk)
 
 
+def coriolis_forces(model: Model, q, qd, *, chunk: int = DEFAULT_CHUNK) -> np.ndarray:
+    """Coriolis and centrifugal efforts (N, n_a): h(q, qd) without gravity, base motion or
+    tool wrench."""
+    q = np.asarray(q, dtype=float)
+    return inverse_dynamics(model, q, qd, np.zeros_like(q), chunk=chunk, gravity=False,
+                            external=False)
+
+
 def gravity_forces(model: Model, q, *, chunk: int = DEFAULT_CHUNK) -> np.ndarray:
     """Gravity efforts (N, n_a) at rest, without the tool wrench."""
     z = np.zeros_like(np.asarray(q, dtype=float))

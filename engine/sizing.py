@@ -34,15 +34,20 @@ class SizingAccumulator:
             peak, when = np.where(better, peak, old), np.where(better, when, old_t)
         self._peaks[name] = (peak, when)
 
-    def update(self, t, effort, qd, pin_force, interface_force, interface_moment):
+    def update(self, t, effort, qd, pin_force, interface_force, interface_moment,
+               joint_force=None):
+        """joint_force (n, nb, 3), optional: every joint's reaction force (pins included)."""
         t = np.asarray(t, float)
         if not len(t):
             return
         power = effort * qd
-        for name, values in (("effort", effort), ("speed", qd), ("power", power),
-                             ("pin_force", np.linalg.norm(pin_force, axis=-1)),
-                             ("interface_force", np.linalg.norm(interface_force, axis=-1)),
-                             ("interface_moment", np.linalg.norm(interface_moment, axis=-1))):
+        parts = [("effort", effort), ("speed", qd), ("power", power),
+                 ("pin_force", np.linalg.norm(pin_force, axis=-1)),
+                 ("interface_force", np.linalg.norm(interface_force, axis=-1)),
+                 ("interface_moment", np.linalg.norm(interface_moment, axis=-1))]
+        if joint_force is not None:
+            parts.append(("joint_force", np.linalg.norm(joint_force, axis=-1)))
+        for name, values in parts:
             self._peak(name, values, t)
         for name, values in (("effort", effort), ("power", power)):
             self._sq[name] = self._sq.get(name, 0.0) + np.sum(values ** 2, axis=0)
@@ -60,14 +65,18 @@ class SizingAccumulator:
         """Per actuator (n_a,): peak_effort, rms_effort, peak_speed, peak_power, rms_power,
         energy_drawn (∫ max(P, 0) dt) and energy_net (∫ P dt) [J]; per cut (n_cut,)
         peak_pin_force; per module (n_mod,) peak_interface_force / _moment; each peak with a
-        `_time`; `flags`: every limit exceeded (joint index, kind, peak, limit, time)."""
+        `_time`; with joint forces, peak_joint_force per body (nb,): the load on every joint,
+        linkage pins included; `flags`: every limit exceeded (joint index, kind, peak, limit,
+        time)."""
         if self._n < 2:
             raise MBMAPError("sizing figures need at least two samples")
         out = {}
         for name, key in (("effort", "peak_effort"), ("speed", "peak_speed"), ("power", "peak_power"),
                           ("pin_force", "peak_pin_force"), ("interface_force", "peak_interface_force"),
-                          ("interface_moment", "peak_interface_moment")):
-            out[key], out[key + "_time"] = self._peaks[name]
+                          ("interface_moment", "peak_interface_moment"),
+                          ("joint_force", "peak_joint_force")):
+            if name in self._peaks:
+                out[key], out[key + "_time"] = self._peaks[name]
         out["rms_effort"] = np.sqrt(self._sq["effort"] / self._n)
         out["rms_power"] = np.sqrt(self._sq["power"] / self._n)
         out["energy_drawn"], out["energy_net"] = self._energy
@@ -84,12 +93,17 @@ class SizingAccumulator:
         return out
 
 
+def _keys(result):
+    return result.arrays.keys() if hasattr(result, "arrays") else result.keys()
+
+
 def sizing_figures(result, *, effort_limits=None, speed_limits=None) -> dict:
     """SizingAccumulator.figures of a whole in-memory result (engine.evaluate.Result or a dict
     of its arrays)."""
     acc = SizingAccumulator()
     acc.update(*(result[k] for k in ("time", "effort", "qd", "pin_force", "interface_force",
-                                     "interface_moment")))
+                                     "interface_moment")),
+               joint_force=result["joint_force"] if "joint_force" in _keys(result) else None)
     return acc.figures(effort_limits=effort_limits, speed_limits=speed_limits)
 
 

@@ -14,6 +14,8 @@ import sys
 import traceback
 import warnings
 
+import numpy as np
+
 from engine.errors import MBMAPError, ProjectFileError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
@@ -95,6 +97,16 @@ def _parser() -> argparse.ArgumentParser:
                    help="time to visit the tool points [s] (default 2)")
     s.add_argument("--csv", metavar="OUT.csv", help="also write the figures as CSV")
     s.set_defaults(func=_cmd_compare)
+
+    s = sub.add_parser("analyze", help="store design analyses in the project: reach map, "
+                       "payload capacity")
+    s.add_argument("project", metavar="PROJECT")
+    s.add_argument("--reach", type=int, metavar="N", help="sample N poses for a reach map")
+    s.add_argument("--payload-limits", metavar="E1,E2,...",
+                   help="effort limits per active joint [N m or N]: the payload capacity over "
+                   "the trajectory's poses")
+    s.add_argument("--trajectory", "-t", default="default", metavar="NAME")
+    s.set_defaults(func=_cmd_analyze)
 
     s = sub.add_parser("gui", help="open the desktop app")
     s.add_argument("project", nargs="?", metavar="PROJECT")
@@ -286,6 +298,28 @@ def _cmd_compare(args) -> int:
     print(compare.table(rows))
     if args.csv:
         compare.write_csv(rows, args.csv)
+    return EXIT_OK
+
+
+def _cmd_analyze(args) -> int:
+    from . import analysis_store
+    if args.reach is None and args.payload_limits is None:
+        raise MBMAPError("mbmap analyze: give --reach N and/or --payload-limits E1,E2,...")
+    if args.reach is not None:
+        if args.reach < 1:
+            raise MBMAPError(f"--reach: needs at least 1 sample, got {args.reach}")
+        ws = analysis_store.store_reach_map(args.project, args.reach)
+        valid = int(ws["valid"].sum())
+        print(f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
+              f"tool point {float(np.max(np.linalg.norm(ws['points'][ws['valid']], axis=1), initial=0)):.4g} m")
+    if args.payload_limits is not None:
+        try:
+            limits = [float(x) for x in args.payload_limits.split(",")]
+        except ValueError:
+            raise MBMAPError(f"--payload-limits: not numbers: {args.payload_limits!r}") from None
+        cap = analysis_store.store_payload_capacity(args.project, limits, args.trajectory)
+        print(f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
+              f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
     return EXIT_OK
 
 

@@ -233,7 +233,7 @@ def rewrite(project: Project, path, *, keep=(), source=None):
     with atomic_path(path, "project file") as tmp:
         with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
             write_structure(f, project)
-            if keep:
+            if keep or (same and os.path.exists(src)):
                 s = open_h5(src)
                 try:
                     check_format(s, src)
@@ -242,6 +242,8 @@ def rewrite(project: Project, path, *, keep=(), source=None):
                         if name not in res:
                             raise ProjectFileError(f"{src}: no result named {name!r} to keep")
                         s.copy(res[name], f["results"], name)
+                    if "analysis" in s:          # stored analyses travel with the file
+                        s.copy(s["analysis"], f, "analysis")
                 finally:
                     s.close()
             yield f

@@ -21,12 +21,14 @@ FIGURES = {
     "peak_pin_force": ("N", "largest |cut force| per loop cut (axis cuts: N m)"),
     "peak_interface_force": ("N", "largest |force| at each module's input frame"),
     "peak_interface_moment": ("N m", "largest |moment| at each module's input frame"),
+    "peak_joint_force": ("N", "largest |reaction force| at each body's joint, linkage pins included"),
 }
 INPUTS = ("time", "effort", "qd", "pin_force", "interface_force", "interface_moment")
 
 
 def gather(acc: SizingAccumulator, arrays: dict) -> None:
-    acc.update(*(np.asarray(arrays[k]) for k in INPUTS))
+    acc.update(*(np.asarray(arrays[k]) for k in INPUTS),
+               joint_force=np.asarray(arrays["joint_force"]) if "joint_force" in arrays else None)
 
 
 def write(group: h5py.Group, acc: SizingAccumulator) -> None:

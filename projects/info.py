@@ -103,5 +103,13 @@ def describe(path) -> tuple[str, MBMAPError | None]:
         lines += _sizing_lines(path, name)
     if not project.results:
         lines.append(f"  none (compute them with: mbmap run {path})")
+    from .analysis_store import read_analyses
+    analyses = read_analyses(path)
+    if analyses:
+        lines.append(f"analyses ({len(analyses)}):")
+        for name, (attrs, current) in analyses.items():
+            state = "current" if current else "STALE (robot changed since; re-run mbmap analyze)"
+            extra = f", capacity {attrs['mass']:.4g} kg" if "mass" in attrs else ""
+            lines.append(f"  {name}: {state}{extra}")
     return "\n".join(lines), problem
 

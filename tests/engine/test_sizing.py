@@ -30,6 +30,20 @@ def test_sizing_figures_of_a_sine():
     assert [(x["joint"], x["kind"]) for x in f["flags"]] == [(0, "effort"), (1, "speed")]
     assert f["peak_pin_force"][0] == pytest.approx(5.0) and f["peak_pin_force_time"][0] == 1.0
     assert np.allclose(f["peak_interface_moment"], np.sqrt(3))
+    assert "peak_joint_force" not in f
+
+
+def test_joint_forces_of_a_linkage():
+    """With joint reactions, every joint's peak force — linkage pins included — is reported."""
+    from engine.evaluate import evaluate
+    from module_library import RobotSpec
+    model = RobotSpec.from_sequence("7").build()
+    t = np.linspace(0, 1, 201)
+    q = 0.3 * np.sin(2 * np.pi * t)[:, None] * np.ones(2)
+    res = evaluate(model, t, q, np.gradient(q, t, axis=0), 0 * q)
+    f = sizing_figures(res)
+    expected = np.linalg.norm(res["joint_force"], axis=-1).max(axis=0)
+    assert np.allclose(f["peak_joint_force"], expected) and f["peak_joint_force"].shape == (4,)
 
 
 def test_chunked_figures_equal_whole():

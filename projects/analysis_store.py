@@ -1,0 +1,85 @@
+"""Design analyses stored in the project file, group `/analysis`: a reach map and the static
+payload capacity, each with the fingerprint of the robot it was computed for (a changed robot
+makes it stale). They are kept across saves and runs of the project."""
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import replace
+
+import h5py
+import numpy as np
+
+from engine.errors import MBMAPError
+from engine.measures import workspace_map
+from engine.model import Payload
+from engine.sizing import payload_capacity
+
+from . import robot_json
+from .h5file import load_project, rewrite
+
+
+def robot_fingerprint(robot) -> str:
+    text = robot_json.canonical(robot_json.to_dict(robot, name=False, full=True))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _store(path, name, datasets: dict, attrs: dict):
+    project = load_project(path)
+    with rewrite(project, path, keep=list(project.results), source=path) as f:
+        g = f.require_group("analysis")
+        if name in g:
+            del g[name]
+        a = g.create_group(name)
+        for key, (value, unit, text) in datasets.items():
+            d = a.create_dataset(key, data=np.asarray(value, dtype=np.float64))
+            d.attrs.update({"unit": unit, "description": text})
+        a.attrs.update({"fingerprint": robot_fingerprint(project.robot), **attrs})
+
+
+def store_reach_map(path, n_samples: int = 20000, seed: int = 0) -> dict:
+    """Sample the robot's reach over its joint ranges and store it as analysis 'reach_map'."""
+    project = load_project(path)
+    ws = workspace_map(project.robot.build(), n_samples, seed=seed)
+    _store(path, "reach_map", {
+        "q": (ws["q"], "rad or m", "active joint positions sampled over the joint ranges"),
+        "points": (ws["points"], "m", "tool point in the world frame"),
+        "manipulability": (ws["manipulability"], "m^3", "translational manipulability"),
+        "valid": (ws["valid"], "", "1 where every closed loop assembles")},
+        {"n_samples": int(n_samples), "seed": int(seed)})
+    return ws
+
+
+def store_payload_capacity(path, effort_limits, trajectory: str = "default") -> dict:
+    """Largest payload mass (at the payload's COM) every actuator holds still at the poses of
+    `trajectory`, given joint-side effort limits (n_a,); stored as 'payload_capacity'."""
+    project = load_project(path)
+    if trajectory not in project.trajectories:
+        raise MBMAPError(project.missing_message(trajectory))
+    robot = replace(project.robot, payload=replace(project.robot.payload, mass=0.0,
+                                                   force=(0, 0, 0), moment=(0, 0, 0)))
+    model = robot.build()
+    limits = np.asarray(effort_limits, float)
+    if limits.shape != (model.n_active,) or not np.all(limits > 0):
+        raise MBMAPError(f"effort limits: expected {model.n_active} positive values, got {limits.tolist()}")
+    unit = replace(robot, payload=Payload(mass=1.0, com=robot.payload.com)).build()
+    traj = project.trajectories[trajectory].generate(model, trajectory)
+    cap = payload_capacity(model, unit, traj.q, limits)
+    _store(path, "payload_capacity", {
+        "per_pose": (cap["per_pose"], "kg", "capacity at each pose of the trajectory"),
+        "effort_limits": (limits, "N m or N", "joint-side effort limits")},
+        {"mass": cap["mass"], "limiting_joint": cap["joint"], "limiting_time": float(traj.t[cap["pose"]]),
+         "trajectory": trajectory})
+    return {**cap, "time": float(traj.t[cap["pose"]])}
+
+
+def read_analyses(path) -> dict:
+    """name -> (attrs dict, current: bool) of the analyses stored in the project file."""
+    project = load_project(path)
+    current = robot_fingerprint(project.robot)
+    out = {}
+    with h5py.File(os.fspath(path), "r") as f:
+        for name, g in f.get("analysis", {}).items():
+            attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
+            out[name] = (attrs, attrs.get("fingerprint") == current)
+    return out
