@@ -98,6 +98,15 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--csv", metavar="OUT.csv", help="also write the figures as CSV")
     s.set_defaults(func=_cmd_compare)
 
+    s = sub.add_parser("simulate", help="forward dynamics: free motion, or a computed-torque "
+                       "controller tracking a trajectory; stored as a trajectory with its results")
+    s.add_argument("project", metavar="PROJECT")
+    s.add_argument("--duration", type=float, default=2.0, metavar="S")
+    s.add_argument("--track", metavar="TRAJECTORY", help="follow this trajectory (default: "
+                   "free motion from its first pose)")
+    s.add_argument("--name", default="simulation", help="the stored trajectory's name")
+    s.set_defaults(func=_cmd_simulate)
+
     s = sub.add_parser("analyze", help="store design analyses in the project: reach map, "
                        "payload capacity")
     s.add_argument("project", metavar="PROJECT")
@@ -298,6 +307,15 @@ def _cmd_compare(args) -> int:
     print(compare.table(rows))
     if args.csv:
         compare.write_csv(rows, args.csv)
+    return EXIT_OK
+
+
+def _cmd_simulate(args) -> int:
+    from .simulation import simulate_into_project
+    sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track)
+    print(f"{args.project}: simulated {args.duration:g} s ({sim.n_evaluations} dynamics "
+          f"evaluations, closure residual ≤ {sim.closure_residual.max():.2g} m) into trajectory "
+          f"'{args.name}' with its results")
     return EXIT_OK
 
 
