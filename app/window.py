@@ -13,6 +13,7 @@ from . import edits
 from .analysis import AnalysisService, stored_outcome
 from .file_actions import FileActions
 from .status import StatusBar
+from .widgets.analysis_panel import AnalysisPanel
 from .widgets.assembly import BOUNDARY, MODULE, AssemblyPanel
 from .widgets.connection_form import ConnectionForm
 from .widgets.palette import ModulePalette
@@ -68,6 +69,7 @@ class MainWindow(QMainWindow):
         self.view3d = RobotView()
         self.summary = SummaryPanel()
         self.problems = ProblemsPanel()
+        self.analysis_panel = AnalysisPanel()
         self.status = StatusBar()
         self.setStatusBar(self.status)
         central = QWidget()
@@ -102,6 +104,7 @@ class MainWindow(QMainWindow):
         self.tabifyDockWidget(d["robot"], d["trajectory"])
         d["parameters"].raise_()
         self.splitDockWidget(d["summary"], d["problems"], Qt.Orientation.Horizontal)
+        d["analysis"] = self._dock("Design analysis", self.analysis_panel, "analysis", R)
 
     def _default_sizes(self):
         d = self.docks
@@ -204,6 +207,10 @@ class MainWindow(QMainWindow):
     def showEvent(self, event):
         super().showEvent(event)
         if self._default_state is None:
+            # Tabified here, not in _make_docks: a second tab group made before the first
+            # show leaves a stray QTabBar painted over the 3D view (Qt 6.12).
+            self.tabifyDockWidget(self.docks["plots"], self.docks["analysis"])
+            self.docks["plots"].raise_()
             self._default_sizes()
             self._default_state = self.saveState(LAYOUT_VERSION)
             QTimer.singleShot(0, self._after_first_show)
@@ -237,6 +244,7 @@ class MainWindow(QMainWindow):
         kind, index = self.selection
         self.assembly.set_robot(robot, (kind, index))
         self.robot_form.set_robot(robot)
+        self.analysis_panel.set_robot(robot)
         self.traj_editor.set_state(snapshot.trajectory, None)
         self._refresh_editor()
         full = self.doc.current_results().get(snapshot.current)
@@ -303,6 +311,7 @@ class MainWindow(QMainWindow):
         self.outcome = out
         if out.model is not None:
             self.model = out.model
+            self.analysis_panel.set_model(out.snapshot.robot, out.model)
             if out.snapshot.trajectory == self.doc.snapshot.trajectory:
                 self.traj_editor.set_state(out.snapshot.trajectory, out.model)
         self.problems.set_problems(out.problems)
