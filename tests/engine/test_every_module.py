@@ -125,3 +125,18 @@ def test_still_base_equals_no_base():
     q, qd, qdd = smooth_motion(model, T[:50], rng)
     assert np.array_equal(inverse_dynamics(model, q, qd, qdd, BaseMotion()),
                           inverse_dynamics(model, q, qd, qdd))
+
+
+@pytest.mark.parametrize("name", ["wrist", "seven_bar", "spherical_parallel"])
+def test_bias_splits_into_coriolis_and_gravity(name):
+    """h(q, qd) = Coriolis/centrifugal(q, qd) + gravity(q) on a still base without a tool
+    wrench, and the Coriolis part is quadratic in the rates; 1e-9 relative."""
+    from engine.actuator_space import coriolis_forces, gravity_forces
+    rng = np.random.default_rng(8)
+    model = robot(name).build()
+    t = np.linspace(0, 1, 20)
+    q, qd, _ = smooth_motion(model, t, rng)
+    h = bias_forces(model, q, qd)
+    c, g = coriolis_forces(model, q, qd), gravity_forces(model, q)
+    assert np.abs(h - c - g).max() <= 1e-9 * np.abs(h).max()
+    assert np.allclose(coriolis_forces(model, q, 2 * qd), 4 * c, rtol=1e-9, atol=1e-12)
