@@ -36,18 +36,16 @@ def block_lower_inverse(J: np.ndarray, blocks) -> tuple:
     n = J.shape[2]
     X = np.zeros_like(J)
     det = np.ones(n)
-    inv_diag = []
     for i, (ri, ci) in enumerate(blocks):
         Jii = J[np.ix_(ri, ci)]
         inv_ii, d = inverse(Jii)
-        inv_diag.append(inv_ii)
         det = det * d
         X[np.ix_(ci, ri)] = inv_ii
         for j in range(i):
             rj = blocks[j][0]
             acc = 0.0
             for k in range(j, i):
-                ck, rk = blocks[k][1], blocks[k][0]
+                ck = blocks[k][1]
                 acc = acc + matmul(J[np.ix_(ri, ck)], X[np.ix_(ck, rj)])
             X[np.ix_(ci, rj)] = -matmul(inv_ii, acc)
     return X, det

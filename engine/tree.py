@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import FIXED, PRISMATIC, REVOLUTE, Model
+from .model import PRISMATIC, REVOLUTE, Model
 from .vec3 import cross, neg_skew, rotz, rotz_t
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from engine.base_motion import BaseMotion
 from engine.errors import AssemblyError, ModelError
-from engine.model import Actuator, Model, Payload, Placement, assemble
+from engine.model import Model, Payload, Placement, assemble
 
 from .registry import lookup
 

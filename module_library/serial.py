@@ -12,10 +12,10 @@ import math
 import numpy as np
 
 from engine.rotations import euler_xyz, rot_x
-from engine.structure import Body, Frame, Joint, ModuleStructure
+from engine.structure import Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
-from .schema import KINEMATIC, Parameter, angle, body_parameters, joint_limits, length, tube
+from .schema import Parameter, angle, body_parameters, joint_limits, length, tube
 
 # Elbow-type joint frame: axis along input y, x along input z when the joint angle is -90°.
 R_ELBOW = rot_x(-math.pi / 2)

@@ -42,7 +42,6 @@ def fixed_pivot(point, n, n_active):
 
 def moving_pivot(base, length, phi, phid, phidd, dphi):
     """A pivot at `length` along a link turning about the fixed point `base`."""
-    n = len(phi)
     P = base + length * u(phi)
     Pdd = length * (du(phi) * phidd[:, None] - u(phi) * (phid ** 2)[:, None])
     dP = length * du(phi)[:, :, None] * np.asarray(dphi)[None, None, :]

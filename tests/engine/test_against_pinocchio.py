@@ -3,7 +3,6 @@ tests do not cover: random module sequences with random parameters, connections,
 placement, tool and payload; and random planar closed-chain geometries through an independent
 per-sample Pinocchio route (closure Newton on frame placements, tree RNEA, virtual work)."""
 import zlib
-from dataclasses import replace
 
 import numpy as np
 import pytest

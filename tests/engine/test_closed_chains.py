@@ -1,7 +1,6 @@
 """Closed-chain modules: the five-bar reference, closed-form parallelogram linkages, forward
 dynamics consistency, assembly failures and singular poses."""
 import json
-import warnings
 
 import numpy as np
 import pytest

@@ -6,7 +6,6 @@ import types
 
 import h5py
 import numpy as np
-import pytest
 
 import engine
 import projects

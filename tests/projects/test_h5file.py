@@ -15,7 +15,7 @@ from module_library.catalog import t3_776
 from module_library.robot import RobotSpec
 from projects import h5file
 from projects.atomic import TMP_MARK
-from projects.project import Project, TrajectorySpec, fingerprint
+from projects.project import TrajectorySpec, fingerprint
 
 from .conftest import file_hashes, small_project
 
