@@ -118,6 +118,7 @@ def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=N
     loads = backward(tree_model, motion, n, external=external, interfaces=full)
     tau_tree = loads.tau
     out = {"q_tree": qt.T, "qd_tree": qdt.T, "qdd_tree": qddt.T, "motion": motion,
+           "base_omega": w0, "base_velocity": v0,
            "valid": closure.valid if closure is not None else np.ones(n, dtype=bool),
            "f_in": loads.f_in.transpose(2, 0, 1), "n_in": loads.n_in.transpose(2, 0, 1),
            "tau_tree": tau_tree.T}

@@ -12,6 +12,7 @@ import numpy as np
 
 from .base_motion import BaseMotion
 from .dynamics import DEFAULT_CHUNK, actuator_efforts, check_motion, evaluate_chunk
+from .errors import MBMAPError
 from .kinematics import active_jacobian, body_poses, tool_pose, tree_jacobian
 from .model import PRISMATIC, Model
 
@@ -109,7 +110,6 @@ def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *
     t = np.asarray(t, dtype=float)
     n_total = q.shape[0]
     if t.shape != (n_total,):
-        from .errors import MBMAPError
         raise MBMAPError(f"time: expected shape ({n_total},), got {t.shape}")
     warm = None
     for start in range(0, n_total, chunk):
@@ -126,8 +126,8 @@ def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *
         R, p = body_poses(model, q_tree)
         R_tool, p_tool = tool_pose(model, R, p)
         motion = out["motion"]
-        w0 = motion_base(model, b, n)
-        ke, pe, pg, pb, pt = _energies(model, motion, R, p, w0[0], w0[1], out["f_in"], out["n_in"])
+        ke, pe, pg, pb, pt = _energies(model, motion, R, p, out["base_velocity"],
+                                       out["base_omega"], out["f_in"], out["n_in"])
         na = model.n_active
         res = {
             "time": t[sl], "q": q[sl], "qd": qd[sl], "qdd": qdd[sl],
@@ -150,15 +150,6 @@ def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *
         if jacobian:
             res["jacobian"] = active_jacobian(model, tree_jacobian(model, R, p), closure)
         yield sl, res
-
-
-def motion_base(model: Model, base: BaseMotion | None, n: int):
-    """Base velocity and angular velocity (3, n) in the base frame."""
-    if base is None:
-        return np.zeros((3, n)), np.zeros((3, n))
-    w, _, _, v = base.sampled(n)
-    RT = model.base_rotation.T
-    return RT @ v.T, RT @ w.T
 
 
 @dataclass

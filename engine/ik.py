@@ -66,9 +66,10 @@ def inverse_kinematics(model: Model, position, rotation=None, q0=None, *, dampin
             if not bad.any():
                 break
             dq[bad] *= 0.5
+        for key in ("position", "rotation", "jacobian", "valid"):   # keep the old pose there
+            kin_t[key][bad] = kin[key][bad]
         trial[bad] = q[bad]
-        q = trial
-        kin = tool_kinematics(model, q, strict=False)
+        q, kin = trial, kin_t
     e_p, e_r = _errors(kin, p_t, R_t)
     pe = np.linalg.norm(e_p, axis=1)
     oe = np.zeros(n) if e_r is None else np.linalg.norm(e_r, axis=1)

@@ -38,6 +38,18 @@ def chain_poses(parent, kind, position, rotation, axis, offset, coord, q, R_root
     return R, p
 
 
+def zero_placement(model: Model, b: int):
+    """(position (3,), rotation (3, 3)) of body b's frame in its parent's frame with its joint
+    coordinate at zero, the joint offset folded in (what exporters write as the joint origin)."""
+    position, rotation = model.position[b].copy(), model.rotation[b].copy()
+    if model.kind[b] == REVOLUTE:
+        c, s = np.cos(model.offset[b]), np.sin(model.offset[b])
+        rotation = rotation @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    elif model.kind[b] == PRISMATIC:
+        position = position + rotation @ model.axis[b] * model.offset[b]
+    return position, rotation
+
+
 def body_poses(model: Model, q_tree: np.ndarray):
     """World rotation (n, nb, 3, 3) and position (n, nb, 3) of every body frame, from tree
     coordinates q_tree (n, n_tree). The base frame is at its placement."""

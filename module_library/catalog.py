@@ -10,6 +10,7 @@ from engine.errors import ModelError
 from engine.rotations import euler_xyz_from_matrix, rot_x, rot_z
 
 from .robot import ModuleSpec, RobotSpec
+from .schema import body_values
 from .serial import R_ARM_OUT, R_ELBOW
 
 # PUMA 560, standard DH with the Corke & Armstrong-Helouvry mass properties (as published; COM
@@ -24,20 +25,10 @@ PUMA560_DH = [
 ]
 
 
-def _body_params(prefix, mass, com, inertia) -> dict:
-    out = {f"{prefix}_mass": float(mass)}
-    for k, axis in enumerate("xyz"):
-        out[f"{prefix}_com_{axis}"] = float(com[k])
-    for key, (i, j) in (("ixx", (0, 0)), ("iyy", (1, 1)), ("izz", (2, 2)),
-                        ("ixy", (0, 1)), ("ixz", (0, 2)), ("iyz", (1, 2))):
-        out[f"{prefix}_{key}"] = float(inertia[i, j])
-    return out
-
-
 def _massless(*prefixes) -> dict:
     out = {}
     for p in prefixes:
-        out.update(_body_params(p, 0.0, np.zeros(3), np.zeros((3, 3))))
+        out.update(body_values(p, 0.0, np.zeros(3), np.zeros((3, 3))))
     return out
 
 
@@ -73,12 +64,12 @@ def puma560_from_dh(links=PUMA560_DH, name="PUMA 560") -> RobotSpec:
     a, d, al = ([x[k] for x in L] for k in ("a", "d", "alpha"))
     # Base revolute: rotor = Rz(q1); {1} = rotor · Tz(d1) · Rx(alpha1).
     m1 = {"h_j": 0.0, "h_out": d[0], **_limits("q", L[0]), **_massless("housing"),
-          **_body_params("rotor", *_link(L[0], (0, 0, d[0]), rot_x(al[0])))}
+          **body_values("rotor", *_link(L[0], (0, 0, d[0]), rot_x(al[0])))}
     # Connection 1: I2 = {1} · Rx(90°), so that the elbow axis (input y) is z1.
     c1 = rot_x(al[0]) @ rot_x(math.pi / 2)
     # Elbow 2: rotor = {1} · Rz(q2) (phi0 = 0); {2} = rotor · Tx(a2).
     m2 = {"h_j": 0.0, "d_axis": 0.0, "L_out": a[1], "phi0": 0.0, **_limits("q", L[1]),
-          **_massless("housing"), **_body_params("arm", *_link(L[1], (a[1], 0, 0), np.eye(3)))}
+          **_massless("housing"), **body_values("arm", *_link(L[1], (a[1], 0, 0), np.eye(3)))}
     # Connection 2: from O2 = rotor2 · Tx(a2) · R_ARM_OUT to I3 such that I3 · Rx(-90°) ·
     # Rz(phi0 = -90°) = {2}; the joint sits d3 along z2.
     phi0_3 = -math.pi / 2
@@ -88,14 +79,14 @@ def puma560_from_dh(links=PUMA560_DH, name="PUMA 560") -> RobotSpec:
     if abs(p_j3[0]) > 1e-12:
         raise ModelError("PUMA-like DH table: d3 must lie along the third module's y or z")
     m3 = {"h_j": p_j3[2], "d_axis": p_j3[1], "L_out": a[2], "phi0": phi0_3, **_limits("q", L[2]),
-          **_massless("housing"), **_body_params("arm", *_link(L[2], (a[2], 0, 0), rot_x(al[2])))}
+          **_massless("housing"), **body_values("arm", *_link(L[2], (a[2], 0, 0), rot_x(al[2])))}
     # Connection 3: I4 = {3} = rotor3 · Tx(a3) · Rx(alpha3); O3 = rotor3 · Tx(a3) · R_ARM_OUT.
     c3 = R_ARM_OUT.T @ rot_x(al[2])
     m4 = {"h_w": d[3], "alpha12": al[3], "alpha23": al[4], "L_out": 0.0,
           **_limits("q1", L[3]), **_limits("q2", L[4]), **_limits("q3", L[5]), **_massless("housing"),
-          **_body_params("body1", *_link(L[3], (0, 0, 0), rot_x(al[3]))),
-          **_body_params("body2", *_link(L[4], (0, 0, 0), rot_x(al[4]))),
-          **_body_params("body3", *_link(L[5], (0, 0, 0), np.eye(3)))}
+          **body_values("body1", *_link(L[3], (0, 0, 0), rot_x(al[3]))),
+          **body_values("body2", *_link(L[4], (0, 0, 0), rot_x(al[4]))),
+          **body_values("body3", *_link(L[5], (0, 0, 0), np.eye(3)))}
     modules = (ModuleSpec("base_revolute", m1), ModuleSpec("elbow_revolute", m2),
                ModuleSpec("elbow_revolute", m3), ModuleSpec("wrist", m4))
     conns = tuple(tuple(float(a) if abs(a) > 1e-12 else 0.0 for a in euler_xyz_from_matrix(c))

@@ -84,6 +84,18 @@ def body_mass_properties(values: dict, prefix: str):
     return g("mass"), com, inertia
 
 
+def body_values(prefix: str, mass, com, inertia) -> dict:
+    """The ten body parameters {prefix_mass, prefix_com_x, ..., prefix_iyz} of a body with
+    mass [kg], COM (3,) and inertia about the COM (3, 3): the inverse of body_mass_properties."""
+    out = {f"{prefix}_mass": float(mass)}
+    for k, axis in enumerate("xyz"):
+        out[f"{prefix}_com_{axis}"] = float(com[k])
+    for key, (i, j) in (("ixx", (0, 0)), ("iyy", (1, 1)), ("izz", (2, 2)),
+                        ("ixy", (0, 1)), ("ixz", (0, 2)), ("iyz", (1, 2))):
+        out[f"{prefix}_{key}"] = float(inertia[i, j])
+    return out
+
+
 def tube(p0, p1, *, radius=0.04, wall=0.004, density=2700.0, end_mass=0.0):
     """Mass properties of a hollow tube from p0 to p1 (body frame, m) with a point mass
     `end_mass` at p0 (a motor and gearbox): (mass, com (3,), inertia about COM (3, 3)).

@@ -10,8 +10,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from engine.model import FIXED, PRISMATIC, REVOLUTE, Model
-from engine.rotations import rot_z
+from engine.model import FIXED, REVOLUTE, Model
+from engine.kinematics import zero_placement
 
 from .atomic import atomic_path
 from .urdf import link_name
@@ -37,11 +37,7 @@ def to_mjcf(model: Model, name: str = "robot", *, timestep: float = 1e-3) -> str
     elements = {-1: base}
     names = [link_name(b) for b in model.body_names]
     for b in range(model.n_bodies):
-        pos, R = model.position[b].copy(), model.rotation[b].copy()
-        if model.kind[b] == REVOLUTE:
-            R = R @ rot_z(model.offset[b])
-        elif model.kind[b] == PRISMATIC:
-            pos = pos + R @ model.axis[b] * model.offset[b]
+        pos, R = zero_placement(model, b)
         body = ET.SubElement(elements[int(model.parent[b])], "body", name=names[b], pos=_f(pos),
                              quat=_quat(R))
         elements[b] = body

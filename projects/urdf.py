@@ -18,7 +18,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from engine.model import FIXED, PRISMATIC, REVOLUTE, Model
-from engine.rotations import rot_z
+from engine.kinematics import zero_placement
 
 from .atomic import atomic_path
 
@@ -101,12 +101,7 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
         kind = model.kind[b]
         jt = {FIXED: "fixed", REVOLUTE: "revolute", PRISMATIC: "prismatic"}[kind]
         joint = ET.SubElement(robot, "joint", name=f"{lname}_joint", type=jt)
-        position, rotation = model.position[b].copy(), model.rotation[b].copy()
-        if kind == REVOLUTE:
-            rotation = rotation @ rot_z(model.offset[b])
-        elif kind == PRISMATIC:
-            position = position + rotation @ model.axis[b] * model.offset[b]
-        _origin(joint, position, rotation)
+        _origin(joint, *zero_placement(model, b))
         ET.SubElement(joint, "parent", link="base" if model.parent[b] < 0 else links[model.parent[b]])
         ET.SubElement(joint, "child", link=lname)
         if kind != FIXED:

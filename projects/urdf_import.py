@@ -15,7 +15,7 @@ import numpy as np
 from engine.errors import ProjectFileError
 from engine.model import Placement
 from engine.rotations import euler_xyz_from_matrix
-from module_library.catalog import _body_params
+from module_library.schema import body_values
 from module_library.robot import ModuleSpec, RobotSpec
 
 
@@ -139,7 +139,7 @@ def robot_from_urdf(path) -> RobotSpec:
             m, c, I = _link_inertial(links, attachments, child.get("name"), rot, pos, where)
             modules.append(ModuleSpec("constant_link", {
                 "out_x": pos[0], "out_y": pos[1], "out_z": pos[2],
-                **dict(zip(("out_a", "out_b", "out_c"), _euler(rot))), **_body_params("link", m, c, I)}))
+                **dict(zip(("out_a", "out_b", "out_c"), _euler(rot))), **body_values("link", m, c, I)}))
             carry = (np.zeros(3), np.eye(3))
         elif kind in ("revolute", "continuous", "prismatic"):
             axis = _vec(j.find("axis").get("xyz") if j.find("axis") is not None else "1 0 0", 3, where)
@@ -155,8 +155,8 @@ def robot_from_urdf(path) -> RobotSpec:
                     "joint_x": pos[0], "joint_y": pos[1], "joint_z": pos[2],
                     **dict(zip(("joint_a", "joint_b", "joint_c"), _euler(rot))),
                     "dir_x": d[0], "dir_y": d[1], "dir_z": d[2], "stroke_min": lo,
-                    "stroke_max": hi, "out_z": 0.0, **_body_params("housing", 0, np.zeros(3), np.zeros((3, 3))),
-                    **_body_params("slider", m, c, I)}))
+                    "stroke_max": hi, "out_z": 0.0, **body_values("housing", 0, np.zeros(3), np.zeros((3, 3))),
+                    **body_values("slider", m, c, I)}))
                 carry = (np.zeros(3), np.eye(3))
             else:
                 A = _align_z(axis)                    # joint frame z along the URDF axis
@@ -167,7 +167,7 @@ def robot_from_urdf(path) -> RobotSpec:
                     **dict(zip(("joint_a", "joint_b", "joint_c"), _euler(rot @ A))),
                     "out_x": 0.0, "out_y": 0.0, "out_z": 0.0,
                     **dict(zip(("out_a", "out_b", "out_c"), _euler(A.T))),
-                    "q_min": lo, "q_max": hi, **_body_params("rotor", m, c, I)}))
+                    "q_min": lo, "q_max": hi, **body_values("rotor", m, c, I)}))
                 carry = (np.zeros(3), np.eye(3))
         else:
             raise ProjectFileError(f"{where}: joint type '{kind}' is not supported")

@@ -7,6 +7,7 @@ RNEA and the virtual-work projection."""
 import numpy as np
 import pinocchio as pin
 
+from engine.kinematics import zero_placement
 from engine.model import FIXED, PRISMATIC, REVOLUTE
 
 
@@ -20,7 +21,8 @@ def to_pinocchio(model):
     order = []
     for b in range(model.n_bodies):
         p = int(model.parent[b])
-        placement = in_joint[p] * pin.SE3(model.rotation[b], model.position[b])
+        position, rotation = zero_placement(model, b)
+        placement = in_joint[p] * pin.SE3(rotation, position)
         inertia = pin.Inertia(float(model.mass[b]), model.com[b], model.inertia[b])
         if model.kind[b] == FIXED:
             jid[b], in_joint[b] = jid[p], placement
@@ -31,14 +33,7 @@ def to_pinocchio(model):
             joint = pin.JointModelRZ()
         elif model.kind[b] == PRISMATIC:
             joint = pin.JointModelPrismaticUnaligned(model.axis[b])
-        offset = pin.SE3(np.eye(3), np.zeros(3))
-        if model.offset[b] != 0:
-            if model.kind[b] == REVOLUTE:
-                c, s = np.cos(model.offset[b]), np.sin(model.offset[b])
-                offset = pin.SE3(np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]]), np.zeros(3))
-            else:
-                offset = pin.SE3(np.eye(3), model.axis[b] * model.offset[b])
-        jid[b] = pm.addJoint(jid[p], joint, placement * offset, model.body_names[b])
+        jid[b] = pm.addJoint(jid[p], joint, placement, model.body_names[b])
         pm.appendBodyToJoint(jid[b], inertia, pin.SE3.Identity())
         in_joint[b] = pin.SE3.Identity()
         order.append(b)
