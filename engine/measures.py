@@ -78,3 +78,18 @@ def workspace_map(model: Model, n_samples: int = 20000, *, seed: int = 0, rows=T
     m = np.where(valid, manipulability(kin["jacobian"], rows), 0.0)
     c = np.where(valid, condition_number(kin["jacobian"], rows), np.inf)
     return {"q": q, "points": kin["position"], "manipulability": m, "condition": c, "valid": valid}
+
+
+def reach(model: Model, n_samples: int = 500, *, seed: int = 0) -> float:
+    """Farthest tool point from the base origin [m] over `n_samples` active positions drawn
+    uniformly over the joint ranges (poses where a loop cannot close are left out; 0.0 when
+    none closes). A sampled estimate from below: more samples, a tighter figure."""
+    if n_samples < 1:
+        raise MBMAPError(f"reach: n_samples must be at least 1, got {n_samples}")
+    lo, hi = joint_ranges(model)
+    q = np.random.default_rng(seed).uniform(lo, hi, (n_samples, model.n_active))
+    zero = np.zeros_like(q)
+    ev = evaluate_chunk(model, q, zero, zero, None, reactions=False, strict=False)
+    _, p = tool_pose(model, *body_poses(model, ev["q_tree"]))
+    d = np.linalg.norm(p[ev["valid"]] - model.base_position, axis=1)
+    return float(d.max()) if d.size else 0.0

@@ -1,4 +1,5 @@
-"""The `mbmap` command line: new, run, info, export, import-csv, compare, gui.
+"""The `mbmap` command line: new, run, info, export, import-csv, compare, simulate, analyze,
+sweep, gui.
 
 Exit codes: 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable file, bad
 arguments), with one line on stderr naming what is wrong and where; 1 internal failure (a bug:
@@ -116,6 +117,23 @@ def _parser() -> argparse.ArgumentParser:
                    "the trajectory's poses")
     s.add_argument("--trajectory", "-t", default="default", metavar="NAME")
     s.set_defaults(func=_cmd_analyze)
+
+    s = sub.add_parser("sweep", help="evaluate a design sweep's candidates on Dask (or serially) "
+                       "into the project; run again to resume")
+    s.add_argument("project", metavar="PROJECT")
+    s.add_argument("--define", metavar="SWEEP.json", help="store this sweep definition first")
+    s.add_argument("--name", help="which stored sweep (default: the only one)")
+    s.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. "
+                   "tcp://10.0.0.5:8786 (default: a local cluster)")
+    s.add_argument("--workers", type=int, metavar="N", help="local cluster worker processes "
+                   "(default: the CPU count, at most 8)")
+    s.add_argument("--serial", action="store_true", help="evaluate in this process, without Dask")
+    s.add_argument("--restart", action="store_true", help="discard the stored records of the "
+                   "sweep and start over")
+    s.add_argument("--list", action="store_true", help="list the stored sweeps and stop")
+    s.add_argument("--delete", action="store_true", help="delete the sweep named by --name")
+    s.add_argument("--quiet", "-q", action="store_true", help="no progress, no summary")
+    s.set_defaults(func=_cmd_sweep)
 
     s = sub.add_parser("gui", help="open the desktop app")
     s.add_argument("project", nargs="?", metavar="PROJECT")
@@ -338,6 +356,55 @@ def _cmd_analyze(args) -> int:
         cap = analysis_store.store_payload_capacity(args.project, limits, args.trajectory)
         print(f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
               f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
+    return EXIT_OK
+
+
+def _cmd_sweep(args) -> int:
+    from .progress import SweepProgressLine
+    from .sweep_run import define_sweep, remove_sweep, run_sweep
+    from .sweep_store import read_sweep, sweep_names
+    if args.list:
+        for name in sweep_names(args.project):
+            tab = read_sweep(args.project, name)
+            print(f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
+                  f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
+        return EXIT_OK
+    if args.delete:
+        if not args.name:
+            raise MBMAPError("mbmap sweep --delete: name the sweep with --name")
+        remove_sweep(args.project, args.name)
+        _out(args, f"{args.project}: sweep {args.name!r} deleted")
+        return EXIT_OK
+    if args.workers is not None and args.workers < 1:
+        raise MBMAPError(f"--workers: needs at least 1 worker, got {args.workers}")
+    name = args.name
+    if args.define:
+        try:
+            with open(args.define, encoding="utf-8") as f:
+                text = f.read()
+        except OSError as exc:
+            raise MBMAPError(f"{args.define}: cannot read the sweep definition ({exc.strerror})") from None
+        name = define_sweep(args.project, text, restart=args.restart, source=args.define).name
+    elif args.restart:
+        raise MBMAPError("mbmap sweep --restart: give the definition again with --define")
+    line = SweepProgressLine(name or "sweep", enabled=not args.quiet)
+    try:
+        s = run_sweep(args.project, name, scheduler=args.scheduler, workers=args.workers,
+                      serial=args.serial, progress=line)
+    finally:
+        line.close()
+    _out(args, f"{args.project}: sweep {s.name!r}: {s.n_evaluated}/{s.n_candidates} candidates "
+               f"({s.n_this_run} now, {s.n_resumed} resumed; {s.n_failed} failed, "
+               f"{s.n_over_limit} over a limit) in {s.seconds:.1f} s"
+               + (f" on {s.workers}" if s.workers else "; already complete"))
+    for k, (index, value) in enumerate(s.best, start=1):
+        _out(args, f"  best {k}: candidate {index} ({value:.4g})")
+    for e in s.errors:
+        print(f"mbmap sweep: warning: a task failed, its candidates stay to do: {e}", file=sys.stderr)
+    if not s.complete:
+        print(f"mbmap sweep: {s.n_candidates - s.n_evaluated} candidates still to do; run "
+              "again to resume", file=sys.stderr)
+        return EXIT_BAD_INPUT
     return EXIT_OK
 
 

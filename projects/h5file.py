@@ -6,6 +6,9 @@
     /trajectories/<name>      attrs: kind, spec (JSON of TrajectorySpec.to_json()), sha256;
                               kind "samples": datasets t (N,), q (N, n) [, qd, qdd]
     /results/<name>           one group per result (projects.h5results)
+    /analysis/<name>          stored design analyses (projects.analysis_store)
+    /sweeps/<name>            design sweeps: definition, results table, best candidates
+                              (projects.sweep_store)
 
 Files are written with HDF5 1.8 object formats (libver v108: checksummed metadata, readable by
 any HDF5 >= 1.8, h5py, MATLAB, pandas via h5py). Every save is atomic (projects.atomic). Reading
@@ -37,6 +40,7 @@ FORMAT_VERSION = 1
 LIBVER = ("v108", "v108")
 _STR = h5py.string_dtype("utf-8")
 _SPEC_KEYS = {"kind", "params", "rate", "n_samples"}
+CARRIED_GROUPS = ("analysis", "sweeps")    # copied as stored on every rewrite of the file
 
 
 def _sha(text: str) -> str:
@@ -242,8 +246,9 @@ def rewrite(project: Project, path, *, keep=(), source=None):
                         if name not in res:
                             raise ProjectFileError(f"{src}: no result named {name!r} to keep")
                         s.copy(res[name], f["results"], name)
-                    if "analysis" in s:          # stored analyses travel with the file
-                        s.copy(s["analysis"], f, "analysis")
+                    for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
+                        if group in s:
+                            s.copy(s[group], f, group)
                 finally:
                     s.close()
             yield f

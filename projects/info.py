@@ -111,5 +111,26 @@ def describe(path) -> tuple[str, MBMAPError | None]:
             state = "current" if current else "STALE (robot changed since; re-run mbmap analyze)"
             extra = f", capacity {attrs['mass']:.4g} kg" if "mass" in attrs else ""
             lines.append(f"  {name}: {state}{extra}")
+    lines += _sweep_lines(path)
     return "\n".join(lines), problem
+
+
+def _sweep_lines(path) -> list[str]:
+    from .sweep_store import read_sweep, sweep_names
+    names = sweep_names(path)
+    if not names:
+        return []
+    lines = [f"sweeps ({len(names)}):"]
+    for name in names:
+        tab = read_sweep(path, name)
+        state = "complete" if tab.complete else "INCOMPLETE (run mbmap sweep again to resume)"
+        failed = int(np.sum(tab.status == "failed"))
+        over = int(np.sum(tab.status == "over_limit"))
+        lines.append(f"  {name}: {tab.n_evaluated}/{tab.n_candidates} candidates, {state}; "
+                     f"{failed} failed, {over} over a limit, {tab.elapsed_seconds:.1f} s")
+        column = tab.figure(tab.rank_by)
+        unit = tab.figure_units[tab.figure_names.index(tab.rank_by)]
+        for rank, index, _ in tab.best:
+            lines.append(f"    best {rank}: candidate {index}, {tab.rank_by} {column[index]:.4g} {unit}")
+    return lines
 

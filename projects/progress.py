@@ -43,3 +43,53 @@ class ProgressBar:
             self.stream.write("\n")
             self.stream.flush()
             self._drawn = False
+
+
+def _duration(seconds) -> str:
+    if seconds is None:
+        return "?"
+    seconds = int(round(seconds))
+    if seconds < 60:
+        return f"{seconds} s"
+    if seconds < 3600:
+        return f"{seconds // 60} min {seconds % 60:02d} s"
+    return f"{seconds // 3600} h {seconds % 3600 // 60:02d} min"
+
+
+class SweepProgressLine:
+    """A sweep progress callback: `sweep 'x': 1200/10000 candidates (6 failed)  35.2/s  ETA
+    4 min 10 s`. On a terminal the line is redrawn (at most every 0.2 s); elsewhere (a log) a
+    line is written at every tenth of the sweep. Nothing when disabled."""
+
+    def __init__(self, name: str, stream=None, *, enabled=True):
+        self.stream = stream if stream is not None else sys.stderr
+        isatty = getattr(self.stream, "isatty", None)
+        self.tty = bool(isatty and isatty())
+        self.enabled, self.name = enabled, name
+        self._last, self._tenth, self._drawn = 0.0, -1, False
+
+    def __call__(self, p) -> None:
+        if not self.enabled:
+            return
+        text = (f"sweep {self.name!r}: {p.done}/{p.total} candidates ({p.failed} failed)  "
+                f"{p.rate:.1f}/s  ETA {_duration(p.eta)}")
+        now = time.perf_counter()
+        if self.tty:
+            if p.done < p.total and now - self._last < 0.2:
+                return
+            self.stream.write("\r" + text.ljust(78))
+            self._drawn = True
+        else:
+            tenth = 10 * p.done // max(p.total, 1)
+            if tenth == self._tenth:
+                return
+            self._tenth = tenth
+            self.stream.write(text + "\n")
+        self._last = now
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self._drawn:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._drawn = False
