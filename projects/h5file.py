@@ -237,7 +237,7 @@ def rewrite(project: Project, path, *, keep=(), source=None):
     with atomic_path(path, "project file") as tmp:
         with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
             write_structure(f, project)
-            if keep or (same and os.path.exists(src)):
+            if src is not None and os.path.exists(src):
                 s = open_h5(src)
                 try:
                     check_format(s, src)
