@@ -4,7 +4,8 @@
 
 Each holds the robot, its default trajectory "default" (a sinusoidal swing of every active joint
 between 30 % and 70 % of its range and back, 2 s) sampled at 100 Hz to keep the file small, a
-rest-to-rest quintic "reach" over the same span, and the results of both. Run from anywhere:
+rest-to-rest quintic "reach" over the same span, and the results of both; t3_776.h5 also holds
+the finished design sweep of t3_776_sweep.json (evaluated serially). Run from anywhere:
 
     python resources/examples/make_examples.py [--out DIR] [--rate HZ]
 
@@ -25,6 +26,7 @@ if importlib.util.find_spec("projects") is None:         # a source tree, not in
 from module_library.catalog import EXAMPLES  # noqa: E402
 from projects import h5file, runner  # noqa: E402
 from projects.project import Project, TrajectorySpec  # noqa: E402
+from projects.sweep_run import define_sweep, run_sweep  # noqa: E402
 from projects.trajectory_spec import default_ranges  # noqa: E402
 
 RATE = 100.0            # Hz: 201 samples per 2 s trajectory (each file ~0.5 MB or less)
@@ -43,6 +45,11 @@ def build(name: str, out_dir: str, rate: float = RATE) -> str:
     path = os.path.join(out_dir, f"{name}.h5")
     h5file.save_project(project, path)
     runner.run_project(path)
+    sweep = os.path.join(HERE, f"{name}_sweep.json")
+    if os.path.exists(sweep):
+        with open(sweep, encoding="utf-8") as f:
+            define_sweep(path, f.read(), restart=True, source=sweep)
+        run_sweep(path, serial=True)
     return path
 
 
