@@ -4,7 +4,8 @@ Every task evaluates one batch of candidates (`projects.sweep_eval.evaluate_batc
 batched engine; a task carries only the definition's JSON text and the candidate numbers. The
 runner keeps a bounded window of tasks in flight, and as each batch returns it appends the
 records to the sweep journal (durable at once), reports progress, and at checkpoints rewrites
-the project file atomically with the table so far. A worker that dies takes its task with it;
+the project file atomically with the table so far (every `checkpoint_seconds`, or ten times as
+long as the last rewrite took, whichever is longer). A worker that dies takes its task with it;
 Dask runs the task again on another worker, and the runner keeps the first record of every
 candidate, so each candidate is recorded exactly once. Run again after an interruption and
 only the candidates without a record are evaluated. At the end the best few candidates are
@@ -16,8 +17,6 @@ import logging
 import os
 import time
 from dataclasses import dataclass, field
-
-from engine.errors import MBMAPError
 
 from .h5file import load_project, open_file
 from .sweep_eval import evaluate_batch, full_results
@@ -120,11 +119,11 @@ def _dask(client, defn, batches):
         for fut in pending:
             batch = meta.pop(fut.key)
             try:
-                yield batch, fut.result(), None
-            except MBMAPError:
-                raise
+                records = fut.result()
             except Exception as exc:                 # noqa: BLE001 - reported, the batch stays to do
                 yield batch, None, f"candidates {batch[0]}–{batch[-1]}: {type(exc).__name__}: {exc}"
+            else:
+                yield batch, records, None
             nxt = submit()
             if nxt is not None:
                 pending.add(nxt)
@@ -196,7 +195,8 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
             client = own
         results = _dask(client, defn, batches)
         where = f"dask ({len(client.nthreads())} workers)"
-    t0 = last_store = time.perf_counter()
+    t0 = time.perf_counter()
+    next_store = t0 + checkpoint_seconds
     n_run, errors, cancelled = 0, [], False
 
     def elapsed():
@@ -220,10 +220,12 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
             if cancel is not None and cancel():
                 cancelled = True
                 break
-            if time.perf_counter() - last_store > checkpoint_seconds:
+            if time.perf_counter() > next_store:
+                began = time.perf_counter()
                 store(path, defn, records, complete=False, elapsed=elapsed())
                 journal.remove()
-                last_store = time.perf_counter()
+                # a project with large results takes a while to rewrite: keep that a small share
+                next_store = time.perf_counter() + max(checkpoint_seconds, 10 * (time.perf_counter() - began))
     finally:
         if hasattr(results, "close"):
             results.close()

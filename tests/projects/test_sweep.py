@@ -315,3 +315,30 @@ def test_a_killed_worker_still_yields_every_result_once(t3_fresh, serial_table, 
     client.wait_for_workers(2, timeout=30)
     assert set(client.run(os.getpid)) != before              # the nanny replaced the worker
 
+
+
+def test_checkpoints_store_the_table_while_running(t3_fresh):
+    define_sweep(t3_fresh, forearm())
+    seen = []
+    run_sweep(t3_fresh, serial=True, checkpoint_seconds=0.0,
+              progress=lambda p: seen.append((p.done, read_sweep(t3_fresh).n_evaluated)))
+    stored = [s for _, s in seen]
+    assert stored == sorted(stored) and 0 < stored[-1] < 18     # the file filled in as it ran
+    assert all(s <= done - 2 for done, s in seen)              # stored after the callback
+
+
+def test_command_line_define_run_list_delete(t3_fresh, tmp_path, cli):
+    definition = tmp_path / "sw.json"
+    definition.write_text(json.dumps(forearm()))
+    code, out, _ = cli("sweep", t3_fresh, "--define", definition, "--serial")
+    assert code == 0 and "18/18 candidates (18 now, 0 resumed" in out and "best 1: candidate" in out
+    code, out, _ = cli("sweep", t3_fresh, "--serial")
+    assert code == 0 and "already complete" in out
+    code, out, _ = cli("sweep", t3_fresh, "--list")
+    assert code == 0 and out.strip() == "forearm: 18/18 candidates evaluated"
+    code, _, err = cli("sweep", t3_fresh, "--delete")
+    assert code == 2 and "--name" in err
+    code, _, _ = cli("sweep", t3_fresh, "--delete", "--name", "forearm")
+    assert code == 0
+    code, out, _ = cli("sweep", t3_fresh, "--list")
+    assert code == 0 and out == ""
