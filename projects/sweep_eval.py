@@ -49,10 +49,15 @@ def _combine(per_trajectory: list[dict]) -> dict:
     return out
 
 
-def _task_trajectories(defn: SweepDefinition, model, label):
-    task = defn.task
-    if task.tool_points is None:
-        out = {}
+def _task_trajectories(defn: SweepDefinition, model, label) -> dict:
+    """name -> engine Trajectory of every part of the task, on this candidate."""
+    out = {}
+    for task in defn.tasks:
+        if task.tool_points is not None:
+            R = None if task.tool_euler is None else np.array([euler_xyz(e) for e in task.tool_euler])
+            out[task.tool_name] = _follow(model, ToolTask(task.tool_points, R, task.duration,
+                                                          task.rate), f"{label} ({task.tool_name})")
+            continue
         for name, spec in task.trajectories.items():
             if spec.n_joints != model.n_active:
                 raise MBMAPError(f"trajectory {name!r} has {spec.n_joints} joints but the "
@@ -61,9 +66,7 @@ def _task_trajectories(defn: SweepDefinition, model, label):
                 out[name] = spec.generate(model, name)
             except MBMAPError as exc:
                 raise type(exc)(f"trajectory {name!r}: {exc}") from None
-        return out
-    R = None if task.tool_euler is None else np.array([euler_xyz(e) for e in task.tool_euler])
-    return {"tool_task": _follow(model, ToolTask(task.tool_points, R, task.duration, task.rate), label)}
+    return out
 
 
 def _limits_reason(flags) -> str:

@@ -9,7 +9,8 @@ from a file of its own:
               "2.r6": {"from": 0.5, "to": 0.7, "count": 3}},
      "samples": {"method": "lhs", "count": 1000, "seed": 0, # optional: "lhs" or "random"
                  "bounds": {"payload.mass": [0, 5]}},
-     "task": {"trajectories": ["default"]},                # or {"tool_points": [[x, y, z], ...]}
+     "task": {"trajectories": ["default"]},                # or {"tool_points": [[x, y, z], ...]},
+                                                           # or a list of such objects
      "figures": ["peak_effort", "reach"],                  # optional, default: all
      "effort_limits": [200, 300, 200, 20, 20, 10],         # optional, joint side
      "rank_by": "peak_effort", "keep_best": 5, "batch_size": 20}
@@ -179,15 +180,20 @@ class Target:
 
 @dataclass(frozen=True)
 class Task:
-    """What every candidate does: joint-space trajectories (name -> TrajectorySpec), or tool
-    points (K, 3) [m] in W (optional X-Y-Z Euler orientations (K, 3) [rad]) reached by inverse
-    kinematics and visited over `duration` [s] at `rate` [Hz]."""
+    """Part of what every candidate does: joint-space trajectories (name -> TrajectorySpec), or
+    a tool point set `tool_name`: points (K, 3) [m] in W (optional X-Y-Z Euler orientations
+    (K, 3) [rad]) reached by inverse kinematics and visited over `duration` [s] at `rate` [Hz]."""
 
     trajectories: dict
     tool_points: np.ndarray | None = None
     tool_euler: np.ndarray | None = None
     duration: float = 2.0
     rate: float = 500.0
+    tool_name: str = "tool_task"
+
+    @property
+    def names(self) -> list:
+        return list(self.trajectories) if self.tool_points is None else [self.tool_name]
 
 
 @dataclass(frozen=True)
@@ -205,7 +211,7 @@ class SweepDefinition:
 
     Attributes: name, base (RobotSpec), sequences [(label, RobotSpec)], targets [Target],
     grid [(Target, values (k,))], sample_targets [Target], samples (n_samples, d) SI values,
-    task (Task), figures [names], effort_limits / speed_limits (n_a,) or None, rank_by,
+    tasks [Task], figures [names], effort_limits / speed_limits (n_a,) or None, rank_by,
     keep_best, batch_size, reach_samples, n_candidates, text (canonical JSON), sha256."""
 
     def __init__(self, data: dict, base: RobotSpec, project_trajectories: dict | None = None,
@@ -242,7 +248,7 @@ class SweepDefinition:
             if not any(t.check_robot(r, source) for _, r in self.sequences):
                 _fail(source, f"parameter {t.text!r}", "no candidate structure has that module type")
         self._check_values()
-        self.task = self._parse_task(data.get("task"), project_trajectories or {})
+        self.tasks = self._parse_task(data.get("task"), project_trajectories or {})
         self._parse_figures(data)
         self.n_candidates = len(self.sequences) * self.n_grid * max(len(self.samples), 1)
         canonical = dict(data, name=self.name, robot=robot_json.to_dict(self.base, full=True))
@@ -335,28 +341,42 @@ class SweepDefinition:
                 if target.kind == "actuator" and target.name == "gear_ratio" and np.any(values == 0):
                     _fail(self.source, f"parameter {target.text!r}", "a gear ratio must not be zero")
 
-    def _parse_task(self, task, project_trajectories) -> Task:
+    def _parse_task(self, task, project_trajectories) -> list:
+        """[Task]: one per task object (the key "task" holds one object or a list of them)."""
         if task is None:
             task = {"trajectories": ["default"]}
+        items = task if isinstance(task, list) and task else [task]
+        out = []
+        for k, item in enumerate(items):
+            key = "task" if len(items) == 1 and not isinstance(task, list) else f"task[{k}]"
+            n_tool = sum(t.tool_points is not None for t in out)
+            out.append(self._parse_one_task(item, key, project_trajectories,
+                                            "tool_task" if n_tool == 0 else f"tool_task_{n_tool + 1}"))
+        names = [n for t in out for n in t.names]
+        if len(set(names)) != len(names):
+            _fail(self.source, "task", "a trajectory appears twice in the task")
+        return out
+
+    def _parse_one_task(self, task, key, project_trajectories, tool_name) -> Task:
         if not isinstance(task, dict) or set(task) - _TASK_KEYS:
-            _fail(self.source, "task", "expected {\"trajectories\": [names] or {name: spec}} or "
-                  "{\"tool_points\": [[x, y, z], ...], \"duration\": s, \"rate\": Hz}")
+            _fail(self.source, key, "expected {\"trajectories\": [names] or {name: spec}} or "
+                  "{\"tool_points\": [[x, y, z], ...], \"duration\": s, \"rate\": Hz}, or a list of them")
         if ("trajectories" in task) == ("tool_points" in task):
-            _fail(self.source, "task", "give either 'trajectories' or 'tool_points'")
+            _fail(self.source, key, "give either 'trajectories' or 'tool_points'")
         if "trajectories" in task:
             trajs = task["trajectories"]
             out = {}
             if isinstance(trajs, list) and trajs:
                 for name in trajs:
                     if name not in project_trajectories:
-                        _fail(self.source, "task.trajectories", f"the project has no trajectory "
+                        _fail(self.source, f"{key}.trajectories", f"the project has no trajectory "
                               f"{name!r} (has: {', '.join(map(repr, project_trajectories)) or 'none'})")
                     out[name] = project_trajectories[name]
             elif isinstance(trajs, dict) and trajs:
                 for name, spec in trajs.items():
-                    out[str(name)] = _trajectory_from_json(spec, f"{self.source}: task.trajectories[{name!r}]")
+                    out[str(name)] = _trajectory_from_json(spec, f"{self.source}: {key}.trajectories[{name!r}]")
             else:
-                _fail(self.source, "task.trajectories", "expected a non-empty list of project "
+                _fail(self.source, f"{key}.trajectories", "expected a non-empty list of project "
                       "trajectory names or an object name -> trajectory spec")
             return Task(out)
         try:
@@ -364,7 +384,7 @@ class SweepDefinition:
         except (TypeError, ValueError):
             pts = None
         if pts is None or pts.ndim != 2 or pts.shape[1] != 3 or len(pts) < 2 or not np.all(np.isfinite(pts)):
-            _fail(self.source, "task.tool_points", "expected at least two points [x, y, z] [m]")
+            _fail(self.source, f"{key}.tool_points", "expected at least two points [x, y, z] [m]")
         euler = None
         if task.get("tool_euler") is not None:
             try:
@@ -372,21 +392,24 @@ class SweepDefinition:
             except (TypeError, ValueError):
                 euler = None
             if euler is None or euler.shape != pts.shape or not np.all(np.isfinite(euler)):
-                _fail(self.source, "task.tool_euler", "expected one X-Y-Z Euler triple [rad] per tool point")
-        duration = _number(task.get("duration", 2.0), self.source, "task.duration")
-        rate = _number(task.get("rate", 500.0), self.source, "task.rate")
+                _fail(self.source, f"{key}.tool_euler", "expected one X-Y-Z Euler triple [rad] per tool point")
+        duration = _number(task.get("duration", 2.0), self.source, f"{key}.duration")
+        rate = _number(task.get("rate", 500.0), self.source, f"{key}.rate")
         if duration <= 0 or rate <= 0:
-            _fail(self.source, "task", "duration and rate must be positive")
-        return Task({}, pts, euler, duration, rate)
+            _fail(self.source, key, "duration and rate must be positive")
+        return Task({}, pts, euler, duration, rate, tool_name)
 
-    def _task_json(self) -> dict:
-        t = self.task
-        if t.tool_points is not None:
+    def _task_json(self) -> list:
+        out = []
+        for t in self.tasks:
+            if t.tool_points is None:
+                out.append({"trajectories": {n: _trajectory_to_json(s) for n, s in t.trajectories.items()}})
+                continue
             d = {"tool_points": t.tool_points.tolist(), "duration": t.duration, "rate": t.rate}
             if t.tool_euler is not None:
                 d["tool_euler"] = t.tool_euler.tolist()
-            return d
-        return {"trajectories": {n: _trajectory_to_json(s) for n, s in t.trajectories.items()}}
+            out.append(d)
+        return out
 
     def _parse_figures(self, data):
         figs = data.get("figures", list(FIGURES))

@@ -342,3 +342,24 @@ def test_command_line_define_run_list_delete(t3_fresh, tmp_path, cli):
     assert code == 0
     code, out, _ = cli("sweep", t3_fresh, "--list")
     assert code == 0 and out == ""
+
+
+def test_a_task_of_several_parts_combines_their_figures(t3_fresh):
+    """Peaks over a trajectory and a tool point set together are the larger of the two
+    parts' peaks; energies add up."""
+    pts = {"tool_points": [[0.9, 0.2, 0.9], [0.8, -0.3, 1.0]], "duration": 1.0, "rate": 100}
+    parts = {"traj": {"trajectories": ["default"]}, "tool": pts, "both": [{"trajectories": ["default"]}, pts]}
+    tables = {}
+    for name, task in parts.items():
+        define_sweep(t3_fresh, {"name": name, "grid": {"payload.mass": [0.0, 4.0]}, "task": task,
+                                "figures": ["peak_effort", "energy_drawn", "peak_pin_force"]})
+        run_sweep(t3_fresh, serial=True, name=name)
+        tables[name] = read_sweep(t3_fresh, name)
+        assert tables[name].evaluated.all() and not (tables[name].status == "failed").any()
+    t, o, b = (tables[k] for k in ("traj", "tool", "both"))
+    for fig in ("peak_effort", "peak_pin_force"):
+        np.testing.assert_allclose(b.figure(fig), np.maximum(t.figure(fig), o.figure(fig)), rtol=1e-12)
+    np.testing.assert_allclose(b.figure("energy_drawn"), t.figure("energy_drawn") + o.figure("energy_drawn"),
+                               rtol=1e-12)
+    with h5py.File(t3_fresh, "r") as f:
+        assert set(f["sweeps/both/best/1"]) == {"default", "tool_task"}
