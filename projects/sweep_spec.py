@@ -39,6 +39,7 @@ from module_library.registry import lookup
 from module_library.robot import RobotSpec
 
 from . import robot_json
+from .project import check_name
 from .trajectory_spec import KINDS, TrajectorySpec
 
 FORMAT, VERSION = "mbmap-sweep", 1
@@ -227,9 +228,11 @@ class SweepDefinition:
         if data.get("version", VERSION) != VERSION:
             _fail(source, "version", f"this MBMAP reads version {VERSION}, got {data.get('version')!r}")
         self.source = source
-        self.name = str(data.get("name", "sweep"))
-        if not self.name or "/" in self.name or self.name.strip() != self.name:
-            _fail(source, "name", f"{self.name!r} is not a usable name (no '/', no edge spaces)")
+        self.name = data.get("name", "sweep")
+        try:
+            check_name(self.name, "sweep")
+        except MBMAPError as exc:
+            _fail(source, "name", str(exc))
         if data.get("robot") is not None:
             base = robot_json.from_dict(data["robot"], f"{source}: robot")
         self.base = base

@@ -110,7 +110,8 @@ def test_latin_hypercube_has_one_sample_per_stratum(t3_fresh):
     ({"effort_limits": [1, -2]}, "positive"),
     ({"sequences": ["2 8 99"]}, "sequences[0]"),
     ({"grid": {"actuator0.gear_ratio": [1]}}, "counted from 1"),
-    ({"name": "a/b"}, "not a usable name"),
+    ({"name": "a/b"}, "sweep name 'a/b' is not allowed"),
+    ({"name": 7}, "sweep name 7 is not allowed"),
 ])
 def test_bad_definitions_say_what_is_wrong(t3_fresh, change, words):
     project = h5file.load_project(t3_fresh)
