@@ -1,8 +1,10 @@
-"""Start the GUI: `run_gui(project_path=None, screenshot=None)` (the CLI's `mbmap gui`).
+"""Start the GUI: `run_gui(project_path=None, screenshot=None, dock=None)` (the CLI's
+`mbmap gui`; `python -m app.main [PROJECT] [--screenshot OUT.png] [--dock NAME]`).
 
 With `screenshot`, the window opens the project, runs its trajectory in full, renders itself,
 writes the PNG and exits (for docs and checks): offscreen for the 2D panels, under a display
-or xvfb-run for the 3D view too.
+or xvfb-run for the 3D view too. `dock` names a panel to bring to the front of its tab group
+(a key of `MainWindow.docks`, e.g. "sweeps").
 """
 from __future__ import annotations
 
@@ -104,10 +106,11 @@ def take_screenshot(window, path: str) -> bool:
     return image.save(path, "PNG")
 
 
-def run_gui(project_path=None, screenshot=None) -> int:
-    """Open the GUI on `project_path` (or the example); with `screenshot`, write the window to
-    that PNG and exit. Returns the exit code."""
+def run_gui(project_path=None, screenshot=None, dock=None) -> int:
+    """Open the GUI on `project_path` (or the example), with the panel `dock` in front; with
+    `screenshot`, write the window to that PNG and exit. Returns the exit code."""
     app = ensure_app()
+    from PySide6.QtCore import QTimer
     from PySide6.QtWidgets import QMessageBox
 
     from .window import MainWindow
@@ -120,8 +123,13 @@ def run_gui(project_path=None, screenshot=None) -> int:
         QMessageBox.warning(None, "MBMAP", error)
         doc, _ = initial_document(None)
     window = MainWindow(doc, restore_layout=screenshot is None)
+    if dock is not None and dock not in window.docks:
+        print(f"mbmap gui: no panel {dock!r} (panels: {', '.join(window.docks)})", file=sys.stderr)
+        return 2
     window.resize(1280, 800)
     window.show()
+    if dock is not None:
+        QTimer.singleShot(0, window.docks[dock].raise_)   # after the first-show layout
     if screenshot:
         ok = take_screenshot(window, screenshot)
         window.doc.undo_stack.setClean()
@@ -132,5 +140,16 @@ def run_gui(project_path=None, screenshot=None) -> int:
     return app.exec()
 
 
+def _arguments(argv):
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m app.main", description="The MBMAP desktop app")
+    parser.add_argument("project", nargs="?", help="project file (.h5)")
+    parser.add_argument("--screenshot", metavar="OUT.png", help="write the window to a PNG and exit")
+    parser.add_argument("--dock", metavar="NAME", help="panel to show in front, e.g. sweeps")
+    return parser.parse_args(argv)
+
+
 if __name__ == "__main__":
-    sys.exit(run_gui(*(sys.argv[1:2] or [None])))
+    args = _arguments(sys.argv[1:])
+    sys.exit(run_gui(args.project, screenshot=args.screenshot, dock=args.dock))

@@ -22,6 +22,7 @@ from .widgets.plots import PlotPanel
 from .widgets.problems import ProblemsPanel
 from .widgets.robot_form import RobotForm
 from .widgets.summary import SummaryPanel
+from .widgets.sweep_panel import SweepPanel
 from .widgets.trajectory_editor import TrajectoryEditor, adapt_trajectory
 from .widgets.view3d import RobotView
 
@@ -50,6 +51,7 @@ class MainWindow(QMainWindow):
         self._restore = restore_layout
         self._default_state = None
         self._document_changed(self.doc.snapshot)
+        self.sweep_panel.set_path(self.doc.path)
         self._title()
 
     # construction
@@ -70,6 +72,7 @@ class MainWindow(QMainWindow):
         self.summary = SummaryPanel()
         self.problems = ProblemsPanel()
         self.analysis_panel = AnalysisPanel()
+        self.sweep_panel = SweepPanel()
         self.status = StatusBar()
         self.setStatusBar(self.status)
         central = QWidget()
@@ -105,6 +108,9 @@ class MainWindow(QMainWindow):
         d["parameters"].raise_()
         self.splitDockWidget(d["summary"], d["problems"], Qt.Orientation.Horizontal)
         d["analysis"] = self._dock("Design analysis", self.analysis_panel, "analysis", R)
+        d["sweeps"] = self._dock("Sweeps", self.sweep_panel, "sweeps", R)
+        for k in ("analysis", "sweeps"):     # shown once tabified (showEvent): stacked, they
+            d[k].hide()                      # would make the window taller than the screen
 
     def _default_sizes(self):
         d = self.docks
@@ -176,6 +182,7 @@ class MainWindow(QMainWindow):
         d.changed.connect(self._document_changed)
         d.dirtyChanged.connect(lambda _d: self._title())
         d.pathChanged.connect(lambda _p: self._title())
+        d.pathChanged.connect(self.sweep_panel.set_path)
         self.palette.appendRequested.connect(lambda t: self.insert_module(t, None))
         a.insertRequested.connect(self.insert_module)
         a.moveRequested.connect(self._move)
@@ -202,6 +209,8 @@ class MainWindow(QMainWindow):
         self.summary.timeRequested.connect(self.set_time)
         self.problems.problemActivated.connect(self._problem_activated)
         self.problems.countChanged.connect(self.status.set_counts)
+        self.sweep_panel.openRequested.connect(self._robot_edit)
+        self.sweep_panel.message.connect(lambda text: self.status.showMessage(text, 8000))
 
     # layout
     def showEvent(self, event):
@@ -210,6 +219,9 @@ class MainWindow(QMainWindow):
             # Tabified here, not in _make_docks: a second tab group made before the first
             # show leaves a stray QTabBar painted over the 3D view (Qt 6.12).
             self.tabifyDockWidget(self.docks["plots"], self.docks["analysis"])
+            self.tabifyDockWidget(self.docks["analysis"], self.docks["sweeps"])
+            for k in ("analysis", "sweeps"):
+                self.docks[k].show()
             self.docks["plots"].raise_()
             self._default_sizes()
             self._default_state = self.saveState(LAYOUT_VERSION)

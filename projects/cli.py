@@ -138,6 +138,7 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("gui", help="open the desktop app")
     s.add_argument("project", nargs="?", metavar="PROJECT")
     s.add_argument("--screenshot", metavar="OUT.png", help="render the window to OUT.png and exit")
+    s.add_argument("--dock", metavar="NAME", help="bring this panel to the front, e.g. sweeps")
     s.set_defaults(func=_cmd_gui)
     return p
 
@@ -421,7 +422,7 @@ def _cmd_gui(args) -> int:
     if run_gui is None:
         print("mbmap gui: the desktop app has no run_gui() yet", file=sys.stderr)
         return EXIT_NO_GUI
-    return int(run_gui(args.project, screenshot=args.screenshot) or 0)
+    return int(run_gui(args.project, screenshot=args.screenshot, dock=args.dock) or 0)
 
 
 # ---------------------------------------------------------------- entry point

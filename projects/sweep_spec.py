@@ -199,7 +199,8 @@ class Task:
 
 @dataclass(frozen=True)
 class Candidate:
-    """Candidate `index`: its robot, the sequence label and the varied values (target -> SI)."""
+    """Candidate `index`: its robot, the sequence label (module numbers, e.g. "2 8 5") and the
+    varied values (target -> SI)."""
 
     index: int
     robot: RobotSpec
@@ -262,7 +263,7 @@ class SweepDefinition:
     # parsing ---------------------------------------------------------------------------
     def _parse_sequences(self, seqs):
         if seqs is None:
-            self.sequences = [(" ".join(m.type for m in self.base.modules), self.base)]
+            self.sequences = [(_numbers(self.base), self.base)]
             return
         if not isinstance(seqs, list) or not seqs:
             _fail(self.source, "sequences", "expected a non-empty list of module sequences")
@@ -273,7 +274,7 @@ class SweepDefinition:
             except MBMAPError as exc:
                 _fail(self.source, f"sequences[{k}]", str(exc))
             robot = replace(self.base, modules=spec.modules, connections=spec.connections,
-                            actuators=None, name=str(s) if isinstance(s, str) else spec.name)
+                            actuators=None, name=_numbers(spec))
             self.sequences.append((robot.name, robot))
 
     def _parse_grid(self, grid):
@@ -486,6 +487,11 @@ class SweepDefinition:
         """`indices` in runs of batch_size (lists)."""
         indices = list(indices)
         return [indices[k:k + self.batch_size] for k in range(0, len(indices), self.batch_size)]
+
+
+def _numbers(robot: RobotSpec) -> str:
+    """The robot's module numbers from the base out, e.g. "2 8 5": a sequence's label."""
+    return " ".join(str(lookup(m.type).number) for m in robot.modules)
 
 
 def _trajectory_to_json(spec: TrajectorySpec) -> dict:

@@ -208,7 +208,7 @@ def read_sweep(path, name: str | None = None) -> SweepTable:
         g = f[GROUP][name]
         try:
             par, fig = g["parameters"], g["figures"]
-            return SweepTable(
+            table = SweepTable(
                 name=name, definition_text=_text(g.attrs["definition"]), sha256=_text(g.attrs["sha256"]),
                 n_candidates=int(g.attrs["n_candidates"]), complete=bool(g.attrs["complete"]),
                 elapsed_seconds=float(g.attrs["elapsed_seconds"]), rank_by=_text(g.attrs["rank_by"]),
@@ -223,3 +223,26 @@ def read_sweep(path, name: str | None = None) -> SweepTable:
                 best=[(int(k), int(b.attrs["index"]), b.name) for k, b in g["best"].items()])
         except (KeyError, TypeError, ValueError) as exc:
             raise ProjectFileError(f"{path}:/{GROUP}/{name}: damaged sweep table ({exc})") from None
+    _check_shapes(table, f"{path}:/{GROUP}/{name}")
+    return table
+
+
+def _check_shapes(table: SweepTable, where: str) -> None:
+    """ProjectFileError unless every per-candidate array has one row per candidate and the
+    column names match the arrays (a damaged or hand-edited file)."""
+    n = table.n_candidates
+    rows = {"evaluated": table.evaluated, "status": table.status, "reason": table.reason,
+            "sequence": table.sequence, "parameters": table.parameters, "figures": table.figures,
+            "peak_effort": table.peak_effort, "seconds": table.seconds}
+    bad = [k for k, v in rows.items() if len(v) != n]
+    for key, names in (("parameters", table.parameter_names), ("figures", table.figure_names)):
+        arr = getattr(table, key)
+        if arr.ndim != 2 or arr.shape[1] != len(names):
+            bad.append(f"{key} columns")
+    if len(table.figure_units) != len(table.figure_names) or len(table.figure_better) != len(table.figure_names):
+        bad.append("figures units")
+    if any(not 0 <= i < n for _, i, _ in table.best):
+        bad.append("best")
+    if bad:
+        raise ProjectFileError(f"{where}: damaged sweep table ({', '.join(bad)} do not match its "
+                               f"{n} candidates)")

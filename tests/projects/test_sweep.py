@@ -15,7 +15,7 @@ import h5py
 import numpy as np
 import pytest
 
-from engine.errors import AssemblyError
+from engine.errors import AssemblyError, ProjectFileError
 from engine.evaluate import evaluate
 from engine.measures import reach
 from engine.sizing import sizing_figures
@@ -364,3 +364,14 @@ def test_a_task_of_several_parts_combines_their_figures(t3_fresh):
                                rtol=1e-12)
     with h5py.File(t3_fresh, "r") as f:
         assert set(f["sweeps/both/best/1"]) == {"default", "tool_task"}
+
+
+def test_a_damaged_table_is_refused_with_its_path(t3_fresh, serial_table):
+    with h5py.File(t3_fresh, "r+") as f:
+        g = f["sweeps/forearm"]
+        figures = g["figures"][()]
+        attrs = dict(g["figures"].attrs)
+        del g["figures"]
+        g.create_dataset("figures", data=figures[:-3]).attrs.update(attrs)
+    with pytest.raises(ProjectFileError, match=r"sweeps/forearm: damaged sweep table \(figures do not"):
+        read_sweep(t3_fresh)
