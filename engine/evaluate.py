@@ -102,10 +102,11 @@ def _energies(model: Model, motion, R, p, base_v, base_w, f_in, n_in):
     return ke, pe, pg, p_base, p_tool
 
 
-def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *,
-                  chunk: int = DEFAULT_CHUNK, jacobian=False):
-    """Yield (slice, {name: array}) chunk by chunk over the trajectory t (N,), q, qd, qdd
-    (N, n_active)."""
+def evaluate_chunks(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *,
+                    chunk: int = DEFAULT_CHUNK, velocities=True):
+    """Yield (slice, evaluate_chunk output, joint-side effort, motor-side effort) chunk by
+    chunk over t (N,), q, qd, qdd (N, n_active), the loops warm-started across chunks. With
+    velocities=False the output lacks the base velocities (only energies need them)."""
     q, qd, qdd = check_motion(model, q, qd, qdd)
     t = np.asarray(t, dtype=float)
     n_total = q.shape[0]
@@ -117,11 +118,22 @@ def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *
         sl = slice(start, stop)
         b = base.slice(start, stop, n_total) if base is not None else None
         out = evaluate_chunk(model, q[sl], qd[sl], qdd[sl], b, times=t[sl], reactions=True,
-                             velocities=True, warm=warm)
+                             velocities=velocities, warm=warm)
         closure = out.get("closure")
         warm = closure.last if closure is not None else None
-        n = stop - start
         effort, motor = actuator_efforts(model, out["tau"], qd[sl], qdd[sl])
+        yield sl, out, effort, motor
+
+
+def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *,
+                  chunk: int = DEFAULT_CHUNK, jacobian=False):
+    """Yield (slice, {name: array}) chunk by chunk over the trajectory t (N,), q, qd, qdd
+    (N, n_active)."""
+    q, qd, qdd = check_motion(model, q, qd, qdd)
+    t = np.asarray(t, dtype=float)
+    for sl, out, effort, motor in evaluate_chunks(model, t, q, qd, qdd, base, chunk=chunk):
+        closure = out.get("closure")
+        n = sl.stop - sl.start
         q_tree = out["q_tree"]
         R, p = body_poses(model, q_tree)
         R_tool, p_tool = tool_pose(model, R, p)

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .dynamics import inverse_dynamics
+from .dynamics import DEFAULT_CHUNK, inverse_dynamics
+from .evaluate import evaluate_chunks
 from .errors import MBMAPError
 from .model import Model
 
@@ -104,6 +105,22 @@ def sizing_figures(result, *, effort_limits=None, speed_limits=None) -> dict:
     acc.update(*(result[k] for k in ("time", "effort", "qd", "pin_force", "interface_force",
                                      "interface_moment")),
                joint_force=result["joint_force"] if "joint_force" in _keys(result) else None)
+    return acc.figures(effort_limits=effort_limits, speed_limits=speed_limits)
+
+
+def trajectory_sizing(model: Model, t, q, qd, qdd, base=None, *, chunk=DEFAULT_CHUNK,
+                      effort_limits=None, speed_limits=None) -> dict:
+    """The sizing figures of a trajectory t (N,), q, qd, qdd (N, n_active) on `model`, equal
+    to sizing_figures(evaluate(...)) but evaluated chunk by chunk without the arrays sizing
+    does not use (poses, energies): what a design sweep runs per candidate."""
+    acc = SizingAccumulator()
+    t = np.asarray(t, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    for sl, out, effort, _ in evaluate_chunks(model, t, q, qd, qdd, base, chunk=chunk,
+                                              velocities=False):
+        n = sl.stop - sl.start
+        acc.update(t[sl], effort, qd[sl], out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, 2),
+                   out["f_in"], out["n_in"], joint_force=out["joint_force"])
     return acc.figures(effort_limits=effort_limits, speed_limits=speed_limits)
 
 

@@ -23,7 +23,7 @@ from engine.errors import MBMAPError
 from engine.evaluate import evaluate
 from engine.measures import manipulability, reach, tool_kinematics
 from engine.rotations import euler_xyz
-from engine.sizing import sizing_figures
+from engine.sizing import trajectory_sizing
 
 from .compare import ToolTask, _follow
 from .sweep_spec import SweepDefinition, parse
@@ -108,9 +108,9 @@ def _figures(defn: SweepDefinition, index: int) -> dict:
     trajs = _task_trajectories(defn, model, f"#{index}")
     per, manip = [], []
     for traj in trajs.values():
-        res = evaluate(model, traj.t, traj.q, traj.qd, traj.qdd, base)
-        per.append((sizing_figures(res, effort_limits=defn.effort_limits,
-                                   speed_limits=defn.speed_limits), traj.n_samples))
+        per.append((trajectory_sizing(model, traj.t, traj.q, traj.qd, traj.qdd, base,
+                                      effort_limits=defn.effort_limits,
+                                      speed_limits=defn.speed_limits), traj.n_samples))
         if "min_manipulability" in defn.figures:
             manip.append(np.min(manipulability(tool_kinematics(model, traj.q)["jacobian"])))
     fig = _combine(per)

@@ -72,3 +72,30 @@ def test_payload_capacity_of_a_horizontal_arm():
     assert cap["mass"] == pytest.approx(3.0, rel=1e-12) and cap["joint"] == 0
     with pytest.raises(MBMAPError, match="no payload can be held"):
         payload_capacity(spec.build(), unit, q, [tau0 / 2])
+
+
+def test_trajectory_sizing_equals_the_figures_of_the_full_result():
+    """The lean per-candidate path of a sweep gives the figures of the full evaluation, across
+    chunk boundaries, with a moving base, a payload and actuator models."""
+    from engine.base_motion import BaseMotion
+    from engine.evaluate import evaluate
+    from engine.model import Actuator
+    from engine.sizing import trajectory_sizing
+    from module_library.catalog import t3_776
+    robot = replace(t3_776(), payload=Payload(mass=2.0, com=(0.0, 0.0, 0.05)),
+                    actuators=tuple(Actuator(50.0, 1e-4, 0.01, 0.2) for _ in range(6)))
+    model = robot.build()
+    t = np.linspace(0.0, 1.0, 701)
+    q = 0.3 * np.sin(np.pi * t)[:, None] * np.linspace(1.0, 0.5, 6)
+    qd = np.gradient(q, t, axis=0)
+    qdd = np.gradient(qd, t, axis=0)
+    base = BaseMotion(omega=(0.0, 0.0, 0.2), accel=(0.3, 0.0, 0.0), velocity=(0.1, 0.0, 0.0))
+    limits = [40, 60, 40, 5, 5, 2]
+    full = sizing_figures(evaluate(model, t, q, qd, qdd, base, chunk=256), effort_limits=limits)
+    lean = trajectory_sizing(model, t, q, qd, qdd, base, chunk=128, effort_limits=limits)
+    assert set(full) == set(lean)
+    for key, value in full.items():
+        if key == "flags":
+            assert value == lean[key]
+        else:
+            np.testing.assert_allclose(lean[key], value, rtol=1e-12, atol=1e-12, err_msg=key)

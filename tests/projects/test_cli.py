@@ -83,12 +83,12 @@ def test_gui_missing_app(cli, monkeypatch, t3_file):
 def test_gui_calls_run_gui(cli, monkeypatch, t3_file, tmp_path):
     calls = []
     fake = types.ModuleType("app.main")
-    fake.run_gui = lambda path, screenshot=None: calls.append((path, screenshot)) or 0
+    fake.run_gui = lambda path, screenshot=None, dock=None: calls.append((path, screenshot, dock)) or 0
     monkeypatch.setitem(sys.modules, "app.main", fake)
     monkeypatch.setitem(sys.modules, "app", types.ModuleType("app"))
     sys.modules["app"].main = fake
-    code, _, err = cli("gui", t3_file, "--screenshot", tmp_path / "s.png")
-    assert code == 0 and calls == [(str(t3_file), str(tmp_path / "s.png"))]
+    code, _, err = cli("gui", t3_file, "--screenshot", tmp_path / "s.png", "--dock", "sweeps")
+    assert code == 0 and calls == [(str(t3_file), str(tmp_path / "s.png"), "sweeps")]
 
 
 def test_progress_bar_on_a_terminal_only():
