@@ -214,5 +214,9 @@ class GeneralClosure:
         geo = self._last[1] if self._last[0] is q else geometry(self.st, self.ch, q)
         return np.ascontiguousarray(bias(self.st, self.ch, geo, qd).T)
 
+    def joint_trig(self, q):
+        """Cosines and sines of the joint angles at q, when the kernel has them (None: not)."""
+        return None
+
     def reaction_geometry(self, q) -> Geometry:
         return geometry(self.st, self.ch, q)

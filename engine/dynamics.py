@@ -114,7 +114,8 @@ def evaluate_chunk(model: Model, q, qd, qdd, base: BaseMotion | None, *, times=N
     w0, wd0, a0, v0 = base_frame_motion(model, base, n, velocities=velocities, gravity=gravity)
     full = reactions or velocities
     tree_model = model if full else effort_model(model)
-    motion = forward(tree_model, qt, qdt, qddt, w0, wd0, a0, v0, every_body=full)
+    motion = forward(tree_model, qt, qdt, qddt, w0, wd0, a0, v0, every_body=full,
+                     trig=closure.trig if closure is not None else None, wrenches=not full)
     loads = backward(tree_model, motion, n, external=external, interfaces=full)
     tau_tree = loads.tau
     out = {"q_tree": qt.T, "qd_tree": qdt.T, "qdd_tree": qddt.T, "motion": motion,

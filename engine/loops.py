@@ -41,7 +41,9 @@ class ModuleClosure:
     """One module's loop solution over n samples. active/passive: tree coordinates;
     q_p, qd_p, qdd_p (m, n); G (m, k, n): qd_p = G qd_a; Jp_inv (m, m, n) the inverse passive
     Jacobian; residual (n,) max |Φ|; condition (n,) 1-norm condition number of J_p; q (n, k+m)
-    the module coordinates at the solution; lam (n, m) the cut forces once known."""
+    the module coordinates at the solution; lam (n, m) the cut forces once known; trig
+    (cos, sin) (k+m, n) of the module's joint angles (coordinate + offset) at the solution,
+    None if the kernel does not give them."""
 
     module: int
     name: str
@@ -58,6 +60,7 @@ class ModuleClosure:
     q: np.ndarray
     lam: np.ndarray | None = None
     valid: np.ndarray | None = None   # (n,) bool: the sample closed and is not singular
+    trig: tuple | None = None
 
 
 @dataclass
@@ -70,6 +73,7 @@ class Closure:
     qdd_p: np.ndarray
     last: dict = field(default_factory=dict)   # module index -> last sample's q_p (warm start)
     valid: np.ndarray | None = None            # (n,) bool: every module closed there
+    trig: dict = field(default_factory=dict)   # tree coordinate -> (cos, sin) (n,) of q + offset
 
 
 def _newton(kernel, info, qa, qp, times, index=None, strict=True):
@@ -195,13 +199,14 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
         i = int(np.argmax(cond))
         warnings.warn(f"module '{info.name}': close to a singular pose, condition number "
                       f"{cond[i]:.3g} at {_at(times, i)}", ConditioningWarning, stacklevel=4)
-    G = -matmul(Jp_inv, jac[:, :k])                                 # (m, k, n)
+    G = np.negative(matmul(Jp_inv, jac[:, :k]))                     # (m, k, n)
     qd_p = matvec(G, qda)
-    bias = kernel.bias(q_mod, np.concatenate([qda.T, qd_p.T], axis=1))
-    qdd_p = matvec(G, qdda) - matvec(Jp_inv, bias)
+    bias = kernel.bias(q_mod, np.concatenate([qda, qd_p]).T)
+    qdd_p = matvec(G, qdda)
+    qdd_p -= matvec(Jp_inv, bias)
     return ModuleClosure(index, info.name, info.active, info.passive, qp.T.copy(), qd_p, qdd_p,
                          G, Jp_inv, np.abs(res).max(axis=0), cond, max(iters, it), q_mod,
-                         valid=valid)
+                         valid=valid, trig=kernel.joint_trig(q_mod))
 
 
 def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None, strict=True) -> Closure:
@@ -211,7 +216,7 @@ def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None, strict=True
     q_p = np.zeros((model.n_passive, n))
     qd_p = np.zeros_like(q_p)
     qdd_p = np.zeros_like(q_p)
-    mods, last = [], {}
+    mods, last, trig = [], {}, {}
     for index, info in enumerate(model.modules):
         if not info.structure.has_loops:
             continue
@@ -222,10 +227,13 @@ def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None, strict=True
         q_p[rows], qd_p[rows], qdd_p[rows] = mc.q_p, mc.qd_p, mc.qdd_p
         mods.append(mc)
         last[index] = mc.q_p[:, -1].copy()
+        if mc.trig is not None:
+            for j, coord in enumerate(info.active + info.passive):
+                trig[coord] = mc.trig[0][j], mc.trig[1][j]
     valid = np.ones(n, dtype=bool)
     for mc in mods:
         valid &= mc.valid
-    return Closure(mods, q_p, qd_p, qdd_p, last, valid)
+    return Closure(mods, q_p, qd_p, qdd_p, last, valid, trig)
 
 
 def cut_loads(closure: Closure, tau_tree: np.ndarray) -> None:

@@ -1,12 +1,15 @@
 """The closure kernel of planar modules: every moving joint revolute about an axis along ±y of
 the input frame I. Points of the x–z plane are complex numbers w = x − i z, so that a rotation
-by θ about +y multiplies by e^{iθ}; each body's pose is its origin and accumulated angle.
+by θ about +y multiplies by e^{iθ}; each body's pose is its origin and accumulated rotation.
 
-With Δ_b the angle body b has turned from the module's zero pose (Σ σ_j q_j over its path,
-σ_j = ±1 the joint axis along ±y) and w(0) the zero-pose positions, a point p on body b is
-    p = o_b + c_p e^{iΔ_b},   o_b = o_parent + ρ_b e^{iΔ_parent}
+The reference pose has every joint angle (coordinate + offset) zero. With θ_j = q_j + offset_j
+and σ_j = ±1 the joint axis along ±y, body b has turned by E_b = Π e^{iσ_j θ_j} over the joints
+on its path, and with w(0) the reference positions a point p on body b is
+    p = o_b + c_p E_b,   o_b = o_parent + ρ_b E_parent
 so ∂p/∂q_j = i σ_j (p − o_j) for the joints j on its path, and with zero joint accelerations
-p̈ = −Σ (terms) Δ̇², each term a link vector of the path.
+p̈ = −Σ (link vector) Δ̇², Δ̇ the rate of the body the link vector turns with.
+
+The cosines and sines of θ_j are the ones the tree passes need: `joint_trig` hands them on.
 """
 from __future__ import annotations
 
@@ -16,6 +19,7 @@ from .closure_geometry import GeneralClosure, chain
 from .kinematics import chain_poses
 from .model import REVOLUTE
 from .structure import ModuleStructure
+from .vec3 import cos_sin
 
 _Y = np.array([0.0, 1.0, 0.0])
 
@@ -31,19 +35,36 @@ class PlanarClosure(GeneralClosure):
     def __init__(self, st: ModuleStructure):
         super().__init__(st)
         ch = self.ch
-        n_coord = int(ch.coord.max()) + 1 if len(ch.coord) else 0
+        nb = len(st.bodies)
+        n_coord = int(ch.coord.max()) + 1
+        moving = ch.coord >= 0
+        q_ref = np.zeros((1, n_coord))
+        q_ref[0, ch.coord[moving]] = -ch.offset[moving]
         R, p = chain_poses(ch.parent, ch.kind, ch.position, ch.rotation, ch.axis, ch.offset,
-                           ch.coord, np.zeros((1, n_coord)), np.eye(3), np.zeros(3))
+                           ch.coord, q_ref, np.eye(3), np.zeros(3))
         R, p = R[0], p[0]
-        self.sigma = np.array([float(R[b, :, 2] @ _Y) for b in range(len(st.bodies))])
+        self.sigma = np.array([float(R[b, :, 2] @ _Y) for b in range(nb)])
+        self.coord_offset = np.zeros(n_coord)          # θ = q + offset, per coordinate
+        self.coord_sigma = np.zeros(n_coord)
+        self.coord_offset[ch.coord[moving]] = ch.offset[moving]
+        self.coord_sigma[ch.coord[moving]] = self.sigma[moving]
         o0 = _w(p)
         self.rho = np.array([o0[b] - (o0[par] if par >= 0 else 0.0)
                              for b, par in enumerate(ch.parent)])
+        # per cut: (body a, point a, body b, point b, Jacobian terms); a term (row-local
+        # coordinate k, body j, side) says ∂(p_a − p_b)/∂q_k = iσ_j X with X = p_a − o_j
+        # (side "a"), o_j − p_b ("b") or p_a − p_b (j on both paths: "ab")
         self.cuts = []
         for cut in st.cuts:
-            ca = _w(R[cut.body_a] @ cut.point_a)
-            cb = _w(R[cut.body_b] @ cut.point_b)
-            self.cuts.append((cut.body_a, ca, cut.body_b, cb))
+            ca = complex(_w(R[cut.body_a] @ cut.point_a))
+            cb = complex(_w(R[cut.body_b] @ cut.point_b))
+            path_a, path_b = ch.ancestors[cut.body_a], ch.ancestors[cut.body_b]
+            terms = []
+            for j in sorted(set(path_a) | set(path_b)):
+                if ch.coord[j] >= 0:
+                    side = "ab" if j in path_a and j in path_b else ("a" if j in path_a else "b")
+                    terms.append((int(ch.coord[j]), j, side))
+            self.cuts.append((cut.body_a, ca, cut.body_b, cb, tuple(terms)))
         self.n_coord = n_coord
 
     @staticmethod
@@ -60,64 +81,77 @@ class PlanarClosure(GeneralClosure):
                    for b in range(len(st.bodies)) if ch.kind[b] == REVOLUTE)
 
     def _poses(self, q):
+        """Joint cosines and sines c, s (n_coord, n) of θ = q + offset, and per body its
+        rotation E, origin o and link vector ρ E_parent from its parent's origin (complex
+        (n,), or constants)."""
         ch = self.ch
-        n = q.shape[0]
-        delta, E, o = [], [], []
+        c, s = cos_sin(q.T + self.coord_offset[:, None])
+        turn = np.empty(c.shape, dtype=complex)         # e^{iσθ} per coordinate
+        turn.real = c
+        np.multiply(s, self.coord_sigma[:, None], out=turn.imag)
+        E, o, link = [], [], []
         for b, par in enumerate(ch.parent):
-            d = delta[par] if par >= 0 else np.zeros(n)
             k = ch.coord[b]
-            if k >= 0:
-                d = d + self.sigma[b] * q[:, k]
-            delta.append(d)
-            E.append(np.exp(1j * d))
-            o.append(o[par] + self.rho[b] * E[par] if par >= 0 else np.full(n, self.rho[b]))
-        return E, o
+            if par < 0:
+                E.append(turn[k] if k >= 0 else 1.0)
+                link.append(self.rho[b])
+                o.append(self.rho[b])
+            else:
+                E.append(E[par] * turn[k] if k >= 0 else E[par])
+                link.append(self.rho[b] * E[par])
+                o.append(o[par] + link[b])
+        return c, s, E, o, link
+
+    def _cached(self, q):
+        return self._last[1] if self._last[0] is q else self._poses(q)
 
     def evaluate(self, q):
         """(residual (m, n), Jacobian (m, n_coord, n)) at module coordinates q (n, n_coord)."""
-        ch = self.ch
         n = q.shape[0]
-        E, o = self._poses(q)
-        self._last = (q, (E, o))
+        poses = self._poses(q)
+        self._last = (q, poses)
+        _, _, E, o, _ = poses
         m = 2 * len(self.cuts)
         res = np.empty((m, n))
         jac = np.zeros((m, q.shape[1], n))
-        for c, (ba, ca, bb, cb) in enumerate(self.cuts):
-            dw = 0.0
-            for sign, body, local in ((1.0, ba, ca), (-1.0, bb, cb)):
-                point = o[body] + local * E[body]
-                dw = dw + sign * point
-                for j in ch.ancestors[body]:
-                    k = ch.coord[j]
-                    if k >= 0:
-                        col = (sign * self.sigma[j]) * (point - o[j])   # ∂w/∂q = i σ (p − o)
-                        jac[2 * c, k] -= col.imag
-                        jac[2 * c + 1, k] -= col.real
-            res[2 * c], res[2 * c + 1] = dw.real, -dw.imag
+        for c, (ba, ca, bb, cb, terms) in enumerate(self.cuts):
+            pa = o[ba] + ca * E[ba]
+            pb = o[bb] + cb * E[bb]
+            dw = pa - pb
+            res[2 * c] = dw.real
+            np.negative(dw.imag, out=res[2 * c + 1])
+            for k, j, side in terms:
+                x = dw if side == "ab" else (pa - o[j] if side == "a" else o[j] - pb)
+                # rows (x, z) of iσ x in w = x − i z: (−σ Im x, −σ Re x)
+                np.multiply(x.imag, -self.sigma[j], out=jac[2 * c, k])
+                np.multiply(x.real, -self.sigma[j], out=jac[2 * c + 1, k])
         return res, jac
 
+    def joint_trig(self, q):
+        """(cos θ, sin θ) (n_coord, n) of the joint angles θ = q + offset at q (n, n_coord)."""
+        c, s, _, _, _ = self._cached(q)
+        return c, s
+
     def bias(self, q, qd):
-        """J̇ qd (m, n): minus the sum of each path term times its body's squared rate."""
+        """J̇ qd (m, n) at q, rates qd (n, n_coord): the cut points' relative acceleration with
+        zero joint accelerations, each link vector times minus the squared rate of the body it
+        turns with."""
         ch = self.ch
-        n = q.shape[0]
-        E, o = self._last[1] if self._last[0] is q else self._poses(q)
-        rates, rate = [], []                  # each body's angular rate, and its square
+        _, _, E, _, link = self._cached(q)
+        qd_t = qd.T
+        rate = []                   # per body: angular rate (n,), 0.0 for one that cannot turn
         for b, par in enumerate(ch.parent):
-            r = rates[par] if par >= 0 else np.zeros(n)
+            r = rate[par] if par >= 0 else 0.0
             if ch.coord[b] >= 0:
-                r = r + self.sigma[b] * qd[:, ch.coord[b]]
-            rates.append(r)
-            rate.append(r * r)
-        out = np.empty((2 * len(self.cuts), n))
-        for c, (ba, ca, bb, cb) in enumerate(self.cuts):
-            dd = 0.0
-            for sign, body, local in ((1.0, ba, ca), (-1.0, bb, cb)):
-                acc = local * E[body] * rate[body]
-                for j in ch.ancestors[body]:
-                    par = ch.parent[j]
-                    if par >= 0:
-                        acc = acc + self.rho[j] * E[par] * rate[par]
-                dd = dd - sign * acc
+                r = r + self.sigma[b] * qd_t[ch.coord[b]]
+            rate.append(r)
+        sq = [r * r for r in rate]
+        acc = []                    # per body: acceleration of its origin
+        for b, par in enumerate(ch.parent):
+            acc.append(acc[par] - link[b] * sq[par] if par >= 0 else 0.0)
+        out = np.empty((2 * len(self.cuts), q.shape[0]))
+        for c, (ba, ca, bb, cb, _) in enumerate(self.cuts):
+            dd = acc[ba] - acc[bb] - (ca * E[ba]) * sq[ba] + (cb * E[bb]) * sq[bb]
             out[2 * c], out[2 * c + 1] = dd.real, -dd.imag
         return out
 

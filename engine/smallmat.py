@@ -8,12 +8,12 @@ import numpy as np
 
 def inverse(J: np.ndarray):
     m, n = J.shape[0], J.shape[2]
+    if m == 2:
+        inv = np.empty((2, 2, n))
+        return inv, _inverse2(J, inv)
     if m == 1:
         det = J[0, 0]
         adj = np.ones((1, 1, n))
-    elif m == 2:
-        det = J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0]
-        adj = np.array([[J[1, 1], -J[0, 1]], [-J[1, 0], J[0, 0]]])
     elif m == 4:
         adj, det = _adjugate4(J)
     else:
@@ -29,25 +29,45 @@ def inverse(J: np.ndarray):
     return inv, det
 
 
+def _inverse2(J, out):
+    """Inverse of the 2×2 J (2, 2, n) written into out (2, 2, n); returns det (n,)."""
+    det = J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = 1.0 / det
+        np.multiply(J[1, 1], r, out=out[0, 0])
+        np.multiply(J[0, 0], r, out=out[1, 1])
+        np.negative(r, out=r)
+        np.multiply(J[0, 1], r, out=out[0, 1])
+        np.multiply(J[1, 0], r, out=out[1, 0])
+    return det
+
+
+def _block(rows, cols):
+    """Index of the sub-matrix rows × cols of an (m, m, n) array: slices (a view) when both
+    index lists are contiguous runs, else an open mesh."""
+    def run(ix):
+        return slice(ix[0], ix[-1] + 1) if list(ix) == list(range(ix[0], ix[-1] + 1)) else None
+    r, c = run(rows), run(cols)
+    return (r, c) if r is not None and c is not None else np.ix_(rows, cols)
+
+
 def block_lower_inverse(J: np.ndarray, blocks) -> tuple:
     """Inverse (m, m, n) of J (m, m, n) whose rows and columns split into blocks (`blocks`: a
     list of (row indices, column indices), in order) with J[block i, block j] = 0 for j > i:
     X_ii = J_ii⁻¹, X_ij = −J_ii⁻¹ Σ_{j ≤ k < i} J_ik X_kj. Returns (inverse, det)."""
-    n = J.shape[2]
-    X = np.zeros_like(J)
-    det = np.ones(n)
+    X = np.zeros(J.shape)
+    det = 1.0
     for i, (ri, ci) in enumerate(blocks):
-        Jii = J[np.ix_(ri, ci)]
-        inv_ii, d = inverse(Jii)
+        inv_ii, d = inverse(J[_block(ri, ci)])
         det = det * d
-        X[np.ix_(ci, ri)] = inv_ii
+        X[_block(ci, ri)] = inv_ii
         for j in range(i):
             rj = blocks[j][0]
             acc = 0.0
             for k in range(j, i):
                 ck = blocks[k][1]
-                acc = acc + matmul(J[np.ix_(ri, ck)], X[np.ix_(ck, rj)])
-            X[np.ix_(ci, rj)] = -matmul(inv_ii, acc)
+                acc = acc + matmul(J[_block(ri, ck)], X[_block(ck, rj)])
+            X[_block(ci, rj)] = -matmul(inv_ii, acc)
     return X, det
 
 

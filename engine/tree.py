@@ -32,12 +32,17 @@ class _Plan:
     massive: np.ndarray          # (nb,) bool: the body has mass or inertia
     com_at_origin: np.ndarray    # (nb,) bool
     diagonal_inertia: np.ndarray  # (nb,) bool
+    last_child: np.ndarray       # (nb,) int: the last child that needs motion, -1 for none
 
 
 def plan(model: Model) -> _Plan:
     cached = model.__dict__.get("_plan")
     if cached is not None:
         return cached
+    last_child = -np.ones(model.n_bodies, dtype=int)
+    for b, par in enumerate(model.parent):
+        if par >= 0 and model.needs_motion[b]:
+            last_child[par] = b
     root_module = {}
     for m, info in enumerate(model.modules):
         for b in info.root_bodies:
@@ -55,7 +60,8 @@ def plan(model: Model) -> _Plan:
         massive=(model.mass > 0) | np.any(model.inertia != 0, axis=(1, 2)),
         com_at_origin=~np.any(model.com != 0, axis=1),
         diagonal_inertia=np.array([np.abs(I - np.diag(np.diag(I))).max() <= 1e-15 * np.abs(I).max()
-                                   for I in model.inertia], dtype=bool))
+                                   for I in model.inertia], dtype=bool),
+        last_child=last_child)
     object.__setattr__(model, "_plan", p)
     return p
 
@@ -66,7 +72,9 @@ class TreeMotion:
     w, wd, a: angular velocity, angular acceleration, classical acceleration of the frame origin
     (gravity included as a base acceleration), each (3, n) in the body frame. v: velocity of the
     origin (3, n) when asked for. cs: (cos, sin) of revolute angles; r: prismatic joint origins
-    (3, n) in the parent frame."""
+    (3, n) in the parent frame. f, n: inertial force and moment about the origin (3, n), body
+    frame, when the forward pass computed them (None otherwise; backward accumulates into
+    them)."""
 
     w: list
     wd: list
@@ -74,17 +82,24 @@ class TreeMotion:
     v: list
     cs: list
     r: list
+    f: list | None = None
+    n: list | None = None
 
 
-def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False) -> TreeMotion:
+def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False,
+            trig=None, wrenches=False) -> TreeMotion:
     """Forward pass. q, qd, qdd: (n_tree, n) tree coordinates. w0, wd0, a0, v0: base-frame
     motion (3, n) in the base frame (a0 classical, minus gravity; w0, wd0 None for a base that
     does not turn); v0 None skips velocities. every_body=False skips bodies whose motion cannot
-    affect efforts (massless leaves)."""
+    affect efforts (massless leaves). trig: {tree coordinate: (cos, sin) (n,) of q + offset}
+    already computed (by the loop solution), so as not to compute them twice.
+    wrenches=True (with every_body=False, for the effort-only passes): each body's inertial
+    wrench is computed as soon as its motion is known, and the motion of bodies whose children
+    are done is let go (w, wd, a None): the working set stays small and in cache."""
     pl = plan(model)
     nb = model.n_bodies
     n = a0.shape[1]
-    W, WD, A, V, CS, RR = ([None] * nb for _ in range(6))
+    W, WD, A, V, CS, RR, F, N = ([None] * nb for _ in range(8))
     want_v = v0 is not None
     for b in range(nb):
         if not (every_body or model.needs_motion[b]):
@@ -123,9 +138,11 @@ def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False)
                 vl = pl.R0T[b] @ vl
         if kind == REVOLUTE:
             i = model.coord[b]
-            ang = q[i] + model.offset[b]
-            c, s = np.cos(ang), np.sin(ang)
-            CS[b] = (c, s)
+            cs = trig.get(i) if trig is not None else None
+            if cs is None:
+                ang = q[i] + model.offset[b]
+                cs = np.cos(ang), np.sin(ang)
+            CS[b] = c, s = cs
             al = rotz_t(c, s, al)
             rate = qd[i]
             if turning:
@@ -151,6 +168,15 @@ def forward(model: Model, q, qd, qdd, w0, wd0, a0, v0=None, *, every_body=False)
         W[b], WD[b], A[b] = wl, wdl, al
         if want_v:
             V[b] = vl
+        if wrenches:
+            if pl.massive[b]:
+                F[b], N[b] = inertial_wrench(model, b, wl, wdl, al)
+            if not every_body:
+                for x in (b, p):      # let go of motion no body still needs
+                    if x >= 0 and pl.last_child[x] in (-1, b):
+                        W[x] = WD[x] = A[x] = None
+    if wrenches:
+        return TreeMotion(W, WD, A, V, CS, RR, F, N)
     return TreeMotion(W, WD, A, V, CS, RR)
 
 
@@ -202,10 +228,13 @@ def backward(model: Model, motion: TreeMotion, n: int, *, external=True,
     skips the module input wrenches (f_in, n_in are then zeros)."""
     pl = plan(model)
     nb = model.n_bodies
-    f_acc, n_acc = [None] * nb, [None] * nb
-    for b in range(nb):
-        if motion.a[b] is not None and pl.massive[b]:
-            f_acc[b], n_acc[b] = inertial_wrench(model, b, motion.w[b], motion.wd[b], motion.a[b])
+    if motion.f is not None:
+        f_acc, n_acc = list(motion.f), list(motion.n)
+    else:
+        f_acc, n_acc = [None] * nb, [None] * nb
+        for b in range(nb):
+            if motion.a[b] is not None and pl.massive[b]:
+                f_acc[b], n_acc[b] = inertial_wrench(model, b, motion.w[b], motion.wd[b], motion.a[b])
     tb = model.tool_body
     fe, ne = model.tool_force, model.tool_moment
     if external and (np.any(fe) or np.any(ne)):
