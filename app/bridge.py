@@ -8,16 +8,17 @@ touches a file format itself. This module adapts their functions to what the win
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 import tempfile
 
 import numpy as np
 
 from engine import trajectory as traj_lib
-from engine.errors import ProjectFileError
+from engine.errors import MBMAPError, ProjectFileError
 from module_library import presets as _presets
 from projects import csv_io, h5file
-from projects.project import Project, default_trajectory_spec
+from projects.project import Project, check_name, default_trajectory_spec, fingerprint
 from projects.trajectory_spec import KINDS as _KINDS
 from projects.trajectory_spec import TrajectorySpec
 
@@ -54,6 +55,17 @@ def spec_with(spec, **changes):
 
 def default_spec(model):
     return default_trajectory_spec(model)
+
+
+@functools.lru_cache(maxsize=64)
+def trajectory_facts(spec) -> tuple[float, int] | None:
+    """(duration [s], number of samples) of a full run of `spec`, or None when it does not
+    generate."""
+    try:
+        t = generate_unchecked(spec).t
+    except (MBMAPError, KeyError, TypeError, ValueError):
+        return None
+    return float(t[-1] - t[0]) if len(t) else 0.0, len(t)
 
 
 def preview_indices(n_samples: int, n: int = PREVIEW_SAMPLES) -> np.ndarray | None:
@@ -109,6 +121,23 @@ def stored_result(project, name: str):
     return None
 
 
+def stored_status(project, robot, name: str, spec) -> str:
+    """Whether `project`'s stored result `name` was computed for `robot` and `spec`:
+    'current', 'stale' or 'missing' (no such result, or no project file)."""
+    if project is None or not project.path or name not in project.results:
+        return "missing"
+    try:
+        fp = fingerprint(robot, spec)
+    except MBMAPError:
+        return "stale"
+    return "current" if fp == project.results[name].fingerprint else "stale"
+
+
+def read_stored(project, name: str):
+    """The engine Result stored in `project`'s file under `name`."""
+    return h5file.read_result(project.path, name)
+
+
 def save(robot, trajectories: dict, source, path: str, results: dict) -> object:
     """Save robot + trajectories to `path`. `source`: the Project last loaded or saved (its
     stored results are carried over), or None. `results`: name -> engine Result computed for
@@ -154,9 +183,10 @@ def describe_error(exc: Exception) -> str:
 
 
 __all__ = ["ProjectFileError", "TrajectorySpec", "KINDS", "make_spec", "spec_with",
-           "default_spec", "preview", "preview_indices", "base_motion_at", "import_csv",
-           "new_project", "load_project", "stored_result", "save", "export_csv",
-           "export_hdf5", "save_preset", "load_preset"]
+           "default_spec", "check_name", "trajectory_facts", "preview", "preview_indices",
+           "base_motion_at", "import_csv", "new_project", "load_project", "stored_result",
+           "stored_status", "read_stored", "save", "export_csv", "export_hdf5", "save_preset",
+           "load_preset", "generate_unchecked"]
 
 
 def generate_unchecked(spec):

@@ -19,18 +19,20 @@ class Curve:
 
 
 # group -> short axis label
-AXIS = {"Actuator efforts": "effort", "Joint positions": "q", "Joint velocities": "qd",
+AXIS = {"Actuator efforts": "effort", "Motor-side efforts": "motor",
+        "Rigid-body efforts": "rigid", "Joint positions": "q", "Joint velocities": "qd",
         "Joint accelerations": "qdd", "Actuator power": "power", "Pin forces": "pin force",
         "Interface forces": "interface F", "Interface moments": "interface M",
         "Closure residual": "residual", "Closure conditioning": "cond.", "Energy": "energy",
         "Tool position": "tool"}
-GROUPS = ("Actuator efforts", "Joint positions", "Joint velocities", "Joint accelerations",
-          "Actuator power", "Pin forces", "Interface forces", "Interface moments",
-          "Closure residual", "Closure conditioning", "Energy", "Tool position")
+GROUPS = ("Actuator efforts", "Motor-side efforts", "Rigid-body efforts", "Joint positions",
+          "Joint velocities", "Joint accelerations", "Actuator power", "Pin forces",
+          "Interface forces", "Interface moments", "Closure residual", "Closure conditioning",
+          "Energy", "Tool position")
 DEFAULT_GROUPS = ("Actuator efforts", "Joint positions", "Actuator power", "Pin forces")
 
 
-def _short(name: str) -> str:
+def short_label(name: str) -> str:
     """'2_seven_bar/A' -> '2 A' (module number and joint or cut); '3_wrist' -> '3 wrist'."""
     module, _, part = name.partition("/")
     number, _, type_name = module.partition("_")
@@ -42,31 +44,36 @@ def curves(result) -> list[Curve]:
     a, lab, ju = result.arrays, result.labels, result.joint_units
     out: list[Curve] = []
     active = lab.get("active", [f"joint {k + 1}" for k in range(a["q"].shape[1])])
-    for j, name in enumerate(active):
-        out.append(Curve(f"effort/{name}", "Actuator efforts", _short(name),
-                         units.effort_unit(ju[j]), a["effort"][:, j]))
+    for field, group in (("effort", "Actuator efforts"), ("effort_motor", "Motor-side efforts"),
+                         ("effort_rigid", "Rigid-body efforts")):
+        if field in a:              # results stored by an older MBMAP may lack the last two
+            for j, name in enumerate(active):
+                out.append(Curve(f"{field}/{name}", group, short_label(name),
+                                 units.effort_unit(ju[j]), a[field][:, j]))
     for d, (field, group) in enumerate((("q", "Joint positions"), ("qd", "Joint velocities"),
                                         ("qdd", "Joint accelerations"))):
         for j, name in enumerate(active):
             u, f = units.joint_display(ju[j], d)
-            out.append(Curve(f"{field}/{name}", group, _short(name), u, a[field][:, j] * f))
+            out.append(Curve(f"{field}/{name}", group, short_label(name), u, a[field][:, j] * f))
     for j, name in enumerate(active):
-        out.append(Curve(f"power/{name}", "Actuator power", _short(name), "W", a["power"][:, j]))
+        out.append(Curve(f"power/{name}", "Actuator power", short_label(name), "W",
+                         a["power"][:, j]))
     for c, name in enumerate(lab.get("cuts", [])):
         pf = a["pin_force"][:, c]
-        out.append(Curve(f"pin/{name}/|F|", "Pin forces", f"{_short(name)} |F|", "N",
+        out.append(Curve(f"pin/{name}/|F|", "Pin forces", f"{short_label(name)} |F|", "N",
                          np.linalg.norm(pf, axis=1)))
         for k, axis in enumerate("xz"):
-            out.append(Curve(f"pin/{name}/{axis}", "Pin forces", f"{_short(name)} {axis}", "N",
+            out.append(Curve(f"pin/{name}/{axis}", "Pin forces", f"{short_label(name)} {axis}", "N",
                              pf[:, k]))
     for field, group, unit in (("interface_force", "Interface forces", "N"),
                                ("interface_moment", "Interface moments", "N m")):
         for m, name in enumerate(lab.get("modules", [])):
             v = a[field][:, m]
-            out.append(Curve(f"{field}/{name}/||", group, f"{_short(name)} |{unit[0]}|", unit,
+            out.append(Curve(f"{field}/{name}/||", group, f"{short_label(name)} |{unit[0]}|", unit,
                              np.linalg.norm(v, axis=1)))
             for k, axis in enumerate("xyz"):
-                out.append(Curve(f"{field}/{name}/{axis}", group, f"{_short(name)} {axis}", unit, v[:, k]))
+                out.append(Curve(f"{field}/{name}/{axis}", group, f"{short_label(name)} {axis}",
+                                 unit, v[:, k]))
     out.append(Curve("closure_residual", "Closure residual", "largest residual", "mm",
                      a["closure_residual"] * 1000.0))
     out.append(Curve("closure_condition", "Closure conditioning", "condition number", "",

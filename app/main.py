@@ -65,8 +65,9 @@ def initial_document(project_path=None):
             snapshot = snapshot_from_project(project)
             stored = bridge.stored_result(project, snapshot.current)
             doc = Document(snapshot)
+            doc.project = project            # its stored results, shown and saved with it
             if project_path:                 # the bundled example opens as a new document
-                doc.path, doc.project = path, project
+                doc.path = path
             if stored is not None:
                 doc.results[snapshot.current] = (snapshot.robot, snapshot.trajectory, stored)
             return doc, None

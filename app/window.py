@@ -2,6 +2,8 @@
 shortcuts, and the wiring between the document, the panels and the analysis service."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 from PySide6.QtCore import QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QStackedWidget, QWidget
@@ -9,10 +11,11 @@ from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QStackedWidget, 
 from engine.errors import MBMAPError
 from module_library import lookup
 
-from . import edits
+from . import bridge, edits
 from .analysis import AnalysisService, stored_outcome
 from .file_actions import FileActions
 from .status import StatusBar
+from .widgets.actuator_form import ActuatorForm
 from .widgets.analysis_panel import AnalysisPanel
 from .widgets.assembly import BOUNDARY, MODULE, AssemblyPanel
 from .widgets.connection_form import ConnectionForm
@@ -24,9 +27,10 @@ from .widgets.robot_form import RobotForm
 from .widgets.summary import SummaryPanel
 from .widgets.sweep_panel import SweepPanel
 from .widgets.trajectory_editor import TrajectoryEditor, adapt_trajectory
+from .widgets.trajectory_list import Row, TrajectoryList
 from .widgets.view3d import RobotView
 
-LAYOUT_VERSION = 1
+LAYOUT_VERSION = 2      # bumped when docks are added: an older saved layout is not restored
 
 
 class MainWindow(QMainWindow):
@@ -42,6 +46,7 @@ class MainWindow(QMainWindow):
         self.model = None           # the last model that built
         self.outcome = None         # the last outcome shown
         self.selection = (MODULE, 0)
+        self._joints = (None, None)  # (module types, active joint names) of the last build
         self._make_panels()
         self._make_docks()
         self.files = FileActions(self)
@@ -66,7 +71,9 @@ class MainWindow(QMainWindow):
         for w in (hint, self.param_form, self.connection_form):
             self.editor.addWidget(w)
         self.robot_form = RobotForm()
+        self.actuator_form = ActuatorForm()
         self.traj_editor = TrajectoryEditor()
+        self.traj_list = TrajectoryList()
         self.plots = PlotPanel()
         self.view3d = RobotView()
         self.summary = SummaryPanel()
@@ -97,16 +104,20 @@ class MainWindow(QMainWindow):
         d["plots"] = self._dock("Plots", self.plots, "plots", R)
         d["parameters"] = self._dock("Parameters", self.editor, "parameters", R)
         d["robot"] = self._dock("Base/tool", self.robot_form, "robot", R)
+        d["actuators"] = self._dock("Actuators", self.actuator_form, "actuators", R)
         d["trajectory"] = self._dock("Trajectory", self.traj_editor, "trajectory", R)
         d["summary"] = self._dock("Results summary", self.summary, "summary", B)
+        d["trajectories"] = self._dock("Trajectories", self.traj_list, "trajectories", B)
         d["problems"] = self._dock("Problems", self.problems, "problems", B)
         self.splitDockWidget(d["palette"], d["view3d"], Qt.Orientation.Horizontal)
         self.splitDockWidget(d["palette"], d["assembly"], Qt.Orientation.Vertical)
         self.splitDockWidget(d["plots"], d["parameters"], Qt.Orientation.Horizontal)
         self.tabifyDockWidget(d["parameters"], d["robot"])
-        self.tabifyDockWidget(d["robot"], d["trajectory"])
+        self.tabifyDockWidget(d["robot"], d["actuators"])
+        self.tabifyDockWidget(d["actuators"], d["trajectory"])
         d["parameters"].raise_()
         self.splitDockWidget(d["summary"], d["problems"], Qt.Orientation.Horizontal)
+        self.splitDockWidget(d["summary"], d["trajectories"], Qt.Orientation.Horizontal)
         d["analysis"] = self._dock("Design analysis", self.analysis_panel, "analysis", R)
         d["sweeps"] = self._dock("Sweeps", self.sweep_panel, "sweeps", R)
         for k in ("analysis", "sweeps"):     # shown once tabified (showEvent): stacked, they
@@ -115,10 +126,11 @@ class MainWindow(QMainWindow):
     def _default_sizes(self):
         d = self.docks
         self.resizeDocks([d["palette"], d["view3d"], d["plots"], d["parameters"]],
-                         [200, 300, 500, 280], Qt.Orientation.Horizontal)
+                         [190, 265, 455, 355], Qt.Orientation.Horizontal)
         self.resizeDocks([d["palette"], d["assembly"]], [300, 240], Qt.Orientation.Vertical)
-        self.resizeDocks([d["plots"], d["summary"]], [580, 150], Qt.Orientation.Vertical)
-        self.resizeDocks([d["summary"], d["problems"]], [760, 520], Qt.Orientation.Horizontal)
+        self.resizeDocks([d["plots"], d["summary"]], [560, 175], Qt.Orientation.Vertical)
+        self.resizeDocks([d["summary"], d["trajectories"], d["problems"]], [600, 380, 300],
+                         Qt.Orientation.Horizontal)
 
     def _action(self, text, slot, shortcut=None, tip="", menu=None):
         a = QAction(text, self)
@@ -160,7 +172,7 @@ class MainWindow(QMainWindow):
         self.act["duplicate"] = self._action("&Duplicate module", self.assembly._duplicate, "Ctrl+D", "Duplicate the selected module", m)
         self.act["remove"] = self._action("&Remove module", self.assembly._remove, None, "Remove the selected module", m)
         m = mb.addMenu("&Run")
-        self.act["run"] = self._action("&Run full trajectory", self.run_full, "F5", "Evaluate the whole trajectory in the background", m)
+        self.act["run"] = self._action("&Run full trajectory", self.run_full, "F5", "Evaluate the whole selected trajectory in the background", m)
         self.act["cancel"] = self._action("&Cancel run", self.service.cancel, "Esc", "Stop the running evaluation", m)
         self.act["play"] = self._action("&Play / pause", self.view3d.play.toggle, "Ctrl+P", "Animate the robot along the trajectory", m)
         m = mb.addMenu("&View")
@@ -198,7 +210,17 @@ class MainWindow(QMainWindow):
         self.connection_form.connectionEdited.connect(
             lambda k, e: d.edit_robot(d.robot.with_connection(k, e), f"Edit connection {k + 1}", f"conn:{k}"))
         self.robot_form.robotEdited.connect(lambda r, text, key: d.edit_robot(r, text, key or None))
-        self.traj_editor.specEdited.connect(lambda sp, text, key: d.edit_trajectory(sp, text, key or None))
+        self.actuator_form.robotEdited.connect(lambda r, text, key: d.edit_robot(r, text, key or None))
+        self.traj_editor.specEdited.connect(
+            lambda sp, text, key: d.edit_trajectory(sp, f"{text} ({d.snapshot.current})",
+                                                    key and f"{d.snapshot.current}:{key}"))
+        t = self.traj_list
+        t.selected.connect(d.select_trajectory)
+        t.addRequested.connect(self.add_trajectory)
+        t.duplicateRequested.connect(lambda n: self._list_edit(
+            d.duplicate_trajectory, n, d.snapshot.unique_name(f"{n} copy")))
+        t.renameRequested.connect(lambda old, new: self._list_edit(d.rename_trajectory, old, new))
+        t.removeRequested.connect(lambda n: self._list_edit(d.remove_trajectory, n))
         s.previewReady.connect(self._show_outcome)
         s.runStarted.connect(lambda: self._running(True))
         s.progress.connect(self.status.progress.setValue)
@@ -256,14 +278,36 @@ class MainWindow(QMainWindow):
         kind, index = self.selection
         self.assembly.set_robot(robot, (kind, index))
         self.robot_form.set_robot(robot)
+        self.actuator_form.set_robot(robot, self._joint_names(robot))
         self.analysis_panel.set_robot(robot)
         self.traj_editor.set_state(snapshot.trajectory, None)
         self._refresh_editor()
-        full = self.doc.current_results().get(snapshot.current)
+        full = self.doc.full_result(snapshot.current)
         if full is not None:               # a full run of exactly these inputs: show it
             self._show_outcome(stored_outcome(snapshot, full))
         else:
             self.service.request_preview(snapshot)
+            why = self.doc.unreadable.get(snapshot.current)
+            if why:
+                self.status.showMessage(f"The stored result cannot be read: {why}", 8000)
+        self._refresh_trajectories()
+
+    def _joint_names(self, robot):
+        """The active joints' names of `robot` (those of the last build with the same module
+        types when this one does not build; None when there is none)."""
+        types = tuple(m.type for m in robot.modules)
+        if self._joints[0] != types:
+            try:
+                self._joints = (types, tuple(robot.build().active_names))
+            except MBMAPError:
+                return None
+        return self._joints[1]
+
+    def _refresh_trajectories(self):
+        doc = self.doc
+        rows = [Row(name, spec.kind, *(bridge.trajectory_facts(spec) or (None, None)),
+                    doc.result_status(name)) for name, spec in doc.snapshot.trajectories]
+        self.traj_list.set_rows(rows, doc.snapshot.current)
 
     def _selected(self, kind, index):
         self.selection = (kind, index)
@@ -291,21 +335,51 @@ class MainWindow(QMainWindow):
 
     # edits
     def _robot_edit(self, robot, text, select=None):
-        """An edit of the module list. When it changes the number of active joints, the
-        trajectory is remade for the new robot (same kind and sampling) in the same step."""
+        """An edit of the module list. When it changes the number of active joints, every
+        trajectory is remade for the new robot (same kind and sampling) in the same step; the
+        actuator models are reset (RobotSpec.with_modules), which is said."""
         if select is not None:
             self.selection = select
         snapshot = self.doc.snapshot.with_robot(robot)
-        spec = snapshot.trajectory
+        notes = []
         try:
             model = robot.build()
         except MBMAPError:
             model = None
-        if model is not None and model.n_active and getattr(spec, "n_joints", model.n_active) != model.n_active:
-            snapshot = snapshot.with_trajectory(adapt_trajectory(spec, model))
-            self.status.showMessage(f"The robot now has {model.n_active} active joints: the "
-                                    "trajectory was remade for them", 6000)
+        if model is not None and model.n_active:
+            specs = tuple((n, sp if sp.n_joints == model.n_active else adapt_trajectory(sp, model))
+                          for n, sp in snapshot.trajectories)
+            if specs != snapshot.trajectories:
+                snapshot = replace(snapshot, trajectories=specs)
+                notes.append(f"the robot now has {model.n_active} active joints: the "
+                             "trajectories were remade for them")
+        reset = self.doc.robot.actuators is not None and robot.actuators is None
+        if reset:
+            notes.append("the actuator models were reset to rigid body (Ctrl+Z brings them back)")
         self.doc.edit(snapshot, text)
+        if reset:
+            self.actuator_form.show_reset_note()
+        if notes:
+            message = "; ".join(notes)
+            self.status.showMessage(message[0].upper() + message[1:], 6000)
+
+    def add_trajectory(self):
+        """Append the robot's default trajectory under a new name and select it."""
+        try:
+            spec = bridge.default_spec(self.doc.robot.build())
+        except MBMAPError as exc:
+            self.traj_list.refuse(f"No default trajectory for a robot that does not build "
+                                  f"({exc}); duplicate one instead")
+            return
+        self._list_edit(self.doc.add_trajectory, self.doc.snapshot.unique_name("trajectory"), spec)
+
+    def _list_edit(self, method, *args):
+        """A Document trajectory-list edit; a refusal is shown in the list, never raised."""
+        try:
+            method(*args)
+        except MBMAPError as exc:
+            self.traj_list.refuse(str(exc))
+            self.status.showMessage(str(exc), 6000)
 
     def insert_module(self, type_name, position=None):
         n = len(self.doc.robot.modules)
@@ -329,8 +403,9 @@ class MainWindow(QMainWindow):
         self.problems.set_problems(out.problems)
         self._mark_problems()
         if out.ok:
-            label = (f"Preview ({out.result.n_samples} samples)" if out.preview
-                     else f"Full run ({out.result.n_samples} samples)")
+            label = (f"{out.snapshot.current}: "
+                     + (f"Preview ({out.result.n_samples} samples)" if out.preview
+                        else f"Full run ({out.result.n_samples} samples)"))
             self.plots.set_result(out.result, out.model)
             self.view3d.set_result(out.result, out.model)
             self.summary.set_result(out.result, label)
@@ -343,7 +418,7 @@ class MainWindow(QMainWindow):
         self.outcomeShown.emit(out)
 
     def run_full(self) -> bool:
-        """Evaluate the whole current trajectory in a worker thread."""
+        """Evaluate the whole selected trajectory in a worker thread."""
         return self.service.run(self.doc.snapshot)
 
     def _running(self, on):
@@ -352,11 +427,17 @@ class MainWindow(QMainWindow):
         self.act["cancel"].setEnabled(on)
 
     def _run_finished(self, out):
+        """Keep the result; show it unless another trajectory has been selected meanwhile."""
         self._running(False)
+        s = out.snapshot
         if out.ok:
-            s = out.snapshot
             self.doc.results[s.current] = (s.robot, s.trajectory, out.result)
-        self._show_outcome(out)
+        if s.current == self.doc.snapshot.current:
+            self._show_outcome(out)
+        else:
+            done = "finished" if out.ok else "cancelled" if out.cancelled else "failed"
+            self.status.showMessage(f"Full run of '{s.current}' {done}; select it to see it", 8000)
+        self._refresh_trajectories()
 
     def set_time(self, t):
         self.plots.set_time(t)
