@@ -50,7 +50,7 @@ def default_task(spec, n_waypoints: int = 6) -> ToolTask:
     return ToolTask(kin["position"], None, float(traj.t[-1]), 500.0)
 
 
-def _follow(model, task: ToolTask, label: str) -> tr.Trajectory:
+def follow_tool_task(model, task: ToolTask, label: str) -> tr.Trajectory:
     """Joint waypoints by inverse kinematics (each from the previous one), then a spline."""
     lo, hi = joint_ranges(model)
     q = 0.5 * (lo + hi)
@@ -72,7 +72,7 @@ def evaluate_candidate(spec, label: str, task=None, *, effort_limits=None) -> di
     cuts / modules, per_actuator_peak_effort (list), flags}."""
     model = spec.build()
     if isinstance(task, ToolTask):
-        traj = _follow(model, task, label)
+        traj = follow_tool_task(model, task, label)
     else:
         if task.n_joints != model.n_active:
             raise MBMAPError(f"candidate {label}: the joint-space task has {task.n_joints} "

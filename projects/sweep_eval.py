@@ -25,7 +25,7 @@ from engine.measures import manipulability, reach, tool_kinematics
 from engine.rotations import euler_xyz
 from engine.sizing import trajectory_sizing
 
-from .compare import ToolTask, _follow
+from .compare import ToolTask, follow_tool_task
 from .sweep_spec import SweepDefinition, parse
 
 
@@ -55,7 +55,7 @@ def _task_trajectories(defn: SweepDefinition, model, label) -> dict:
     for task in defn.tasks:
         if task.tool_points is not None:
             R = None if task.tool_euler is None else np.array([euler_xyz(e) for e in task.tool_euler])
-            out[task.tool_name] = _follow(model, ToolTask(task.tool_points, R, task.duration,
+            out[task.tool_name] = follow_tool_task(model, ToolTask(task.tool_points, R, task.duration,
                                                           task.rate), f"{label} ({task.tool_name})")
             continue
         for name, spec in task.trajectories.items():

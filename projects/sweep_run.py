@@ -73,8 +73,8 @@ def stored_names(path) -> list:
 def define_sweep(project_path, data, *, restart: bool = False,
                  source: str = "sweep definition") -> SweepDefinition:
     """Check the definition `data` (dict or JSON text) against the project and store it. The
-    same definition again keeps its records (a resume); a changed one replaces the stored
-    sweep of that name only with restart=True, else SweepError."""
+    same definition again (or one with another batch_size) keeps its records (a resume); a
+    changed one replaces the stored sweep of that name only with restart=True, else SweepError."""
     path = os.fspath(project_path)
     project = load_project(path)
     defn = parse(data, project.robot, project.trajectories, source)
@@ -83,6 +83,8 @@ def define_sweep(project_path, data, *, restart: bool = False,
     if restart:
         Journal(journal.path, "").remove()
     elif old is not None and parse(old[0], None).sha256 == defn.sha256:
+        if old[0] != defn.text and not old[3]:   # a new batch size for the rest: keep the records
+            store(path, defn, old[1], complete=False, elapsed=old[2])
         return defn
     elif old is not None and old[1]:
         raise SweepError(f"{path}: sweep {defn.name!r} already has {len(old[1])} evaluated "

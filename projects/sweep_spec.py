@@ -47,7 +47,9 @@ _KEYS = {"format", "version", "name", "robot", "sequences", "grid", "samples", "
          "effort_limits", "speed_limits", "rank_by", "keep_best", "batch_size", "reach_samples"}
 _SAMPLE_KEYS = {"method", "count", "seed", "bounds"}
 _TASK_KEYS = {"trajectories", "tool_points", "tool_euler", "duration", "rate"}
-_ACTUATOR_FIELDS = ("gear_ratio", "rotor_inertia", "viscous", "coulomb")
+_ACTUATOR_UNITS = {"gear_ratio": "", "rotor_inertia": "kg m^2", "viscous": "N m s/rad",
+                   "coulomb": "N m"}          # rotary joints (a prismatic joint: kg, N s/m, N)
+_ACTUATOR_FIELDS = tuple(_ACTUATOR_UNITS)
 
 # name -> (unit, description, better: "min" or "max")
 FIGURES = {
@@ -152,8 +154,8 @@ class Target:
             return p.lower, p.upper, p.unit
         if self.kind == "payload":
             return (0.0, math.inf, "kg") if self.name == "mass" else (-math.inf, math.inf, "m")
-        return ((-math.inf, math.inf, "") if self.name == "gear_ratio"
-                else (0.0, math.inf, "SI"))
+        lower = -math.inf if self.name == "gear_ratio" else 0.0
+        return lower, math.inf, _ACTUATOR_UNITS[self.name]
 
     def apply(self, robot: RobotSpec, value: float) -> RobotSpec:
         if self.kind == "module":
@@ -214,7 +216,8 @@ class SweepDefinition:
     Attributes: name, base (RobotSpec), sequences [(label, RobotSpec)], targets [Target],
     grid [(Target, values (k,))], sample_targets [Target], samples (n_samples, d) SI values,
     tasks [Task], figures [names], effort_limits / speed_limits (n_a,) or None, rank_by,
-    keep_best, batch_size, reach_samples, n_candidates, text (canonical JSON), sha256."""
+    keep_best, batch_size, reach_samples, n_candidates, text (canonical JSON), sha256 (of the
+    canonical JSON without batch_size: a new batch size keeps the records)."""
 
     def __init__(self, data: dict, base: RobotSpec, project_trajectories: dict | None = None,
                  source: str = "sweep definition"):
@@ -255,10 +258,12 @@ class SweepDefinition:
         self.tasks = self._parse_task(data.get("task"), project_trajectories or {})
         self._parse_figures(data)
         self.n_candidates = len(self.sequences) * self.n_grid * max(len(self.samples), 1)
-        canonical = dict(data, name=self.name, robot=robot_json.to_dict(self.base, full=True))
-        canonical["task"] = self._task_json()
+        canonical = dict(data, format=FORMAT, version=VERSION, name=self.name,
+                         robot=robot_json.to_dict(self.base, full=True), task=self._task_json())
         self.text = json.dumps(canonical, sort_keys=True, allow_nan=False)
-        self.sha256 = hashlib.sha256(self.text.encode("utf-8")).hexdigest()
+        # what the records depend on: everything but how the candidates are batched
+        what = {k: v for k, v in canonical.items() if k != "batch_size"}
+        self.sha256 = hashlib.sha256(json.dumps(what, sort_keys=True).encode("utf-8")).hexdigest()
 
     # parsing ---------------------------------------------------------------------------
     def _parse_sequences(self, seqs):

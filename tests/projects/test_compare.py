@@ -22,7 +22,7 @@ def test_same_tool_task_on_two_structures():
     from engine.measures import tool_kinematics
     for spec in (a, b):
         model = spec.build()
-        traj = compare._follow(model, task, "x")
+        traj = compare.follow_tool_task(model, task, "x")
         idx = np.linspace(0, traj.n_samples - 1, len(task.points)).round().astype(int)
         reached = tool_kinematics(model, traj.q[idx])["position"]
         assert np.abs(reached - task.points).max() <= 1e-8

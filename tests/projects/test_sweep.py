@@ -375,3 +375,14 @@ def test_a_damaged_table_is_refused_with_its_path(t3_fresh, serial_table):
         g.create_dataset("figures", data=figures[:-3]).attrs.update(attrs)
     with pytest.raises(ProjectFileError, match=r"sweeps/forearm: damaged sweep table \(figures do not"):
         read_sweep(t3_fresh)
+
+
+def test_a_new_batch_size_keeps_the_records(t3_fresh, serial_table):
+    define_sweep(t3_fresh, forearm(), restart=True)
+    run_sweep(t3_fresh, serial=True, cancel=lambda: True)          # 2 of 18 recorded
+    define_sweep(t3_fresh, forearm(batch_size=5))
+    assert read_sweep(t3_fresh).n_evaluated == 2
+    assert read_sweep(t3_fresh).definition().batch_size == 5
+    s = run_sweep(t3_fresh, serial=True)
+    assert s.complete and s.n_resumed == 2 and s.n_this_run == 16
+    np.testing.assert_array_equal(read_sweep(t3_fresh).figures, serial_table.figures)
