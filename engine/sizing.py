@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import measures
 from .dynamics import DEFAULT_CHUNK, inverse_dynamics
 from .evaluate import evaluate_chunks
+from .kinematics import active_jacobian, body_poses, tree_jacobian
 from .errors import MBMAPError
 from .model import Model
 
@@ -109,19 +111,33 @@ def sizing_figures(result, *, effort_limits=None, speed_limits=None) -> dict:
 
 
 def trajectory_sizing(model: Model, t, q, qd, qdd, base=None, *, chunk=DEFAULT_CHUNK,
-                      effort_limits=None, speed_limits=None) -> dict:
+                      effort_limits=None, speed_limits=None, manipulability=False) -> dict:
     """The sizing figures of a trajectory t (N,), q, qd, qdd (N, n_active) on `model`, equal
     to sizing_figures(evaluate(...)) but evaluated chunk by chunk without the arrays sizing
-    does not use (poses, energies): what a design sweep runs per candidate."""
+    does not use (poses, energies): what a design sweep runs per candidate. With
+    `manipulability`, also `min_manipulability` [m³] (the smallest translational
+    manipulability along the trajectory, engine.measures) and its `_time`, from the same
+    loop solutions."""
     acc = SizingAccumulator()
     t = np.asarray(t, dtype=float)
     qd = np.asarray(qd, dtype=float)
+    lowest = (np.inf, np.nan)
     for sl, out, effort, _ in evaluate_chunks(model, t, q, qd, qdd, base, chunk=chunk,
                                               velocities=False):
         n = sl.stop - sl.start
         acc.update(t[sl], effort, qd[sl], out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, 2),
                    out["f_in"], out["n_in"], joint_force=out["joint_force"])
-    return acc.figures(effort_limits=effort_limits, speed_limits=speed_limits)
+        if manipulability:
+            R, p = body_poses(model, out["q_tree"])
+            m = measures.manipulability(active_jacobian(model, tree_jacobian(model, R, p),
+                                                        out.get("closure")))
+            i = int(np.argmin(m))
+            if m[i] < lowest[0]:
+                lowest = (float(m[i]), float(t[sl][i]))
+    figures = acc.figures(effort_limits=effort_limits, speed_limits=speed_limits)
+    if manipulability:
+        figures["min_manipulability"], figures["min_manipulability_time"] = lowest
+    return figures
 
 
 def payload_capacity(model_without: Model, model_unit: Model, q, effort_limits) -> dict:

@@ -21,7 +21,7 @@ import numpy as np
 
 from engine.errors import MBMAPError
 from engine.evaluate import evaluate
-from engine.measures import manipulability, reach, tool_kinematics
+from engine.measures import reach
 from engine.rotations import euler_xyz
 from engine.sizing import trajectory_sizing
 
@@ -108,11 +108,11 @@ def _figures(defn: SweepDefinition, index: int) -> dict:
     trajs = _task_trajectories(defn, model, f"#{index}")
     per, manip = [], []
     for traj in trajs.values():
-        per.append((trajectory_sizing(model, traj.t, traj.q, traj.qd, traj.qdd, base,
-                                      effort_limits=defn.effort_limits,
-                                      speed_limits=defn.speed_limits), traj.n_samples))
-        if "min_manipulability" in defn.figures:
-            manip.append(np.min(manipulability(tool_kinematics(model, traj.q)["jacobian"])))
+        fig = trajectory_sizing(model, traj.t, traj.q, traj.qd, traj.qdd, base,
+                                effort_limits=defn.effort_limits, speed_limits=defn.speed_limits,
+                                manipulability="min_manipulability" in defn.figures)
+        per.append((fig, traj.n_samples))
+        manip.append(fig.get("min_manipulability"))
     fig = _combine(per)
     values = {}
     for name in defn.figures:

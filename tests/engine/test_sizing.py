@@ -80,6 +80,7 @@ def test_trajectory_sizing_equals_the_figures_of_the_full_result():
     from engine.base_motion import BaseMotion
     from engine.evaluate import evaluate
     from engine.model import Actuator
+    from engine.measures import manipulability, tool_kinematics
     from engine.sizing import trajectory_sizing
     from module_library.catalog import t3_776
     robot = replace(t3_776(), payload=Payload(mass=2.0, com=(0.0, 0.0, 0.05)),
@@ -92,7 +93,11 @@ def test_trajectory_sizing_equals_the_figures_of_the_full_result():
     base = BaseMotion(omega=(0.0, 0.0, 0.2), accel=(0.3, 0.0, 0.0), velocity=(0.1, 0.0, 0.0))
     limits = [40, 60, 40, 5, 5, 2]
     full = sizing_figures(evaluate(model, t, q, qd, qdd, base, chunk=256), effort_limits=limits)
-    lean = trajectory_sizing(model, t, q, qd, qdd, base, chunk=128, effort_limits=limits)
+    lean = trajectory_sizing(model, t, q, qd, qdd, base, chunk=128, effort_limits=limits,
+                             manipulability=True)
+    m = manipulability(tool_kinematics(model, q)["jacobian"])
+    assert lean.pop("min_manipulability") == pytest.approx(m.min(), rel=1e-12)
+    assert lean.pop("min_manipulability_time") == t[np.argmin(m)]
     assert set(full) == set(lean)
     for key, value in full.items():
         if key == "flags":
