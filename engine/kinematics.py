@@ -10,20 +10,22 @@ def chain_poses(parent, kind, position, rotation, axis, offset, coord, q, R_root
     """Poses of a chain of bodies given per body: parent index (-1: the root frame), joint
     kind, placement (position (nb, 3), rotation (nb, 3, 3)), prismatic axis (nb, 3), offset
     (nb,) and coordinate index into q (n, n_coord). R_root (3, 3) and p_root (3,) place the
-    root frame. Returns rotations (n, nb, 3, 3) and positions (n, nb, 3) in the root's frame."""
+    root frame. Returns rotations (n, nb, 3, 3) and positions (n, nb, 3) in the root's frame
+    (views of body-major arrays)."""
     n = q.shape[0]
     nb = len(parent)
-    R = np.empty((n, nb, 3, 3))
-    p = np.empty((n, nb, 3))
+    R = np.empty((nb, n, 3, 3))      # body-major: each body's block is contiguous, so a
+    p = np.empty((nb, n, 3))         # product with a constant matrix is one (3n, 3) GEMM
     for b in range(nb):
         par = parent[b]
+        Rj, pos = R[b], p[b]
         if par < 0:
-            Rp = np.broadcast_to(R_root, (n, 3, 3))
-            pp = np.broadcast_to(p_root, (n, 3))
+            Rj[:] = R_root @ rotation[b]
+            pos[:] = p_root + R_root @ position[b]
         else:
-            Rp, pp = R[:, par], p[:, par]
-        Rj = Rp @ rotation[b]
-        pos = pp + Rp @ position[b]
+            Rp = R[par].reshape(3 * n, 3)
+            np.matmul(Rp, rotation[b], out=Rj.reshape(3 * n, 3))
+            np.add(p[par], (Rp @ position[b]).reshape(n, 3), out=pos)
         if kind[b] == REVOLUTE:
             ang = q[:, coord[b]] + offset[b]
             c, s = np.cos(ang)[:, None], np.sin(ang)[:, None]
@@ -32,10 +34,8 @@ def chain_poses(parent, kind, position, rotation, axis, offset, coord, q, R_root
             Rj[:, :, 1] = c * y - s * x
         elif kind[b] == PRISMATIC:
             s = q[:, coord[b]] + offset[b]
-            pos = pos + (Rj @ axis[b]) * s[:, None]
-        R[:, b] = Rj
-        p[:, b] = pos
-    return R, p
+            pos += (Rj.reshape(3 * n, 3) @ axis[b]).reshape(n, 3) * s[:, None]
+    return R.transpose(1, 0, 2, 3), p.transpose(1, 0, 2)
 
 
 def zero_placement(model: Model, b: int):
