@@ -39,9 +39,15 @@ def _mat3(value, what: str) -> np.ndarray:
     return arr
 
 
+def _close(a, b, atol) -> bool:
+    """np.allclose(a, b, atol=atol) for 3 × 3 arrays, without its overhead (model building
+    runs it for every joint and body of every sweep candidate)."""
+    return bool(np.all(np.abs(a - b) <= atol + 1e-5 * np.abs(b)))
+
+
 def _rotation(value, what: str) -> np.ndarray:
     R = _mat3(value, what)
-    if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
+    if not _close(R @ R.T, np.eye(3), 1e-9) or np.linalg.det(R) < 0:
         raise ModelError(f"{what}: not a proper rotation matrix")
     return R
 
@@ -69,7 +75,7 @@ class Body:
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "com", _vec3(self.com, f"{what}: centre of mass"))
         inertia = _mat3(self.inertia, f"{what}: inertia")
-        if not np.allclose(inertia, inertia.T, atol=1e-12 * (1 + np.abs(inertia).max())):
+        if not _close(inertia, inertia.T, 1e-12 * (1 + np.abs(inertia).max())):
             raise ModelError(f"{what}: inertia is not symmetric")
         moments = np.linalg.eigvalsh(inertia)
         scale = max(1.0, float(np.abs(moments).max()))
