@@ -200,12 +200,13 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
     t0 = time.perf_counter()
     next_store = t0 + checkpoint_seconds
     n_run, errors, cancelled = 0, [], False
+    n_failed = sum(r["status"] == "failed" for r in records.values())
 
     def elapsed():
         return elapsed_before + time.perf_counter() - t0
 
     try:
-        for batch, recs, error in results:
+        for _, recs, error in results:
             if error is not None:
                 errors.append(error)
                 continue
@@ -213,12 +214,12 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
             journal.append(fresh)
             records.update((r["index"], r) for r in fresh)
             n_run += len(fresh)
+            n_failed += sum(r["status"] == "failed" for r in fresh)
             if progress is not None:
                 rate = n_run / max(time.perf_counter() - t0, 1e-9)
                 left = defn.n_candidates - len(records)
-                progress(SweepProgress(len(records), defn.n_candidates,
-                                       sum(r["status"] == "failed" for r in records.values()),
-                                       rate, left / rate if rate > 0 else None))
+                progress(SweepProgress(len(records), defn.n_candidates, n_failed, rate,
+                                       left / rate if rate > 0 else None))
             if cancel is not None and cancel():
                 cancelled = True
                 break
