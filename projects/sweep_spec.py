@@ -132,7 +132,13 @@ class Target:
         return cls(text, "module", name, type=mtype.name)
 
     def check_robot(self, robot: RobotSpec, source: str) -> bool:
-        """Whether the target applies to `robot`; raises if it names a module it lacks."""
+        """Whether the target applies to `robot`; raises if it names a module or an active
+        joint it lacks."""
+        if self.kind == "actuator" and self.index is not None:
+            n_active = sum(lookup(m.type).dof for m in robot.modules)
+            if self.index >= n_active:
+                _fail(source, f"parameter {self.text!r}", f"robot {robot.name!r} has only "
+                      f"{n_active} active joints")
         if self.kind != "module":
             return True
         if self.type is not None:
@@ -239,6 +245,8 @@ class SweepDefinition:
             _fail(source, "name", str(exc))
         if data.get("robot") is not None:
             base = robot_json.from_dict(data["robot"], f"{source}: robot")
+        if base is None:
+            _fail(source, "robot", "no base robot: give one, or define the sweep in a project")
         self.base = base
         self._parse_sequences(data.get("sequences"))
         self._parse_grid(data.get("grid", {}))
@@ -260,7 +268,10 @@ class SweepDefinition:
         self.n_candidates = len(self.sequences) * self.n_grid * max(len(self.samples), 1)
         canonical = dict(data, format=FORMAT, version=VERSION, name=self.name,
                          robot=robot_json.to_dict(self.base, full=True), task=self._task_json())
-        self.text = json.dumps(canonical, sort_keys=True, allow_nan=False)
+        try:
+            self.text = json.dumps(canonical, sort_keys=True, allow_nan=False)
+        except ValueError:
+            raise SweepError(f"{source}: a value is not a finite number (NaN or infinity)") from None
         # what the records depend on: everything but how the candidates are batched
         what = {k: v for k, v in canonical.items() if k != "batch_size"}
         self.sha256 = hashlib.sha256(json.dumps(what, sort_keys=True).encode("utf-8")).hexdigest()

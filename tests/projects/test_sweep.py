@@ -110,6 +110,9 @@ def test_latin_hypercube_has_one_sample_per_stratum(t3_fresh):
     ({"effort_limits": [1, -2]}, "positive"),
     ({"sequences": ["2 8 99"]}, "sequences[0]"),
     ({"grid": {"actuator0.gear_ratio": [1]}}, "counted from 1"),
+    ({"grid": {"actuator9.gear_ratio": [2]}}, "has only 6 active joints"),
+    ({"grid": {"actuators.gear_ratio": [0, 5]}}, "must not be zero"),
+    ({"keep_best": float("nan")}, "keep_best"),
     ({"name": "a/b"}, "sweep name 'a/b' is not allowed"),
     ({"name": 7}, "sweep name 7 is not allowed"),
 ])
