@@ -179,9 +179,6 @@ class Target:
             return replace(robot, payload=replace(p, com=tuple(com)))
         n_active = sum(lookup(m.type).dof for m in robot.modules)
         acts = list(robot.actuators or [Actuator()] * n_active)
-        if self.index is not None and self.index >= n_active:
-            raise ModelError(f"parameter {self.text!r}: robot {robot.name!r} has only "
-                             f"{n_active} active joints")
         for j in range(n_active) if self.index is None else [self.index]:
             acts[j] = replace(acts[j], **{self.name: value})
         return replace(robot, actuators=tuple(acts))
