@@ -130,6 +130,12 @@ def test_bad_definition_on_the_command_line_changes_no_file(t3_fresh, tmp_path, 
     code, _, err = cli("sweep", t3_fresh, "--define", bad, "--serial")
     assert code == 2 and "not valid JSON" in err and "bad.json" in err
     assert file_hashes(tmp_path) == before
+    out_of_bounds = tmp_path / "far.json"
+    out_of_bounds.write_text(json.dumps(forearm(grid={"2.l1": [0.5, 99.0]})))
+    before = file_hashes(tmp_path)
+    code, _, err = cli("sweep", t3_fresh, "--define", out_of_bounds, "--serial")
+    assert code == 2 and "far.json: parameter '2.l1': value 99 m is outside its bounds" in err
+    assert file_hashes(tmp_path) == before
     code, _, err = cli("sweep", t3_fresh, "--serial")
     assert code == 2 and "no sweep is defined" in err
 
