@@ -86,12 +86,23 @@ class FileActions(QObject):
         return True
 
     # save
+    def _sweep_running(self) -> bool:
+        """True (and said in the status bar) while a sweep rewrites the project file."""
+        if self.w.sweep_panel.running:
+            self.w.status.showMessage("A sweep is running and rewrites the project file: save "
+                                      "when it has finished or is cancelled", 8000)
+        return self.w.sweep_panel.running
+
     def save(self) -> bool:
+        if self._sweep_running():
+            return False
         if not self.doc.path:
             return self.save_as()
         return self._write(self.doc.path)
 
     def save_as(self) -> bool:
+        if self._sweep_running():
+            return False
         start = self.doc.path or os.path.join(self._folder(), f"{self.doc.robot.name}.h5".replace(" ", "_"))
         path, _ = QFileDialog.getSaveFileName(self.w, "Save project as", start, FILTER)
         if not path:

@@ -78,7 +78,7 @@ def status_line(table) -> str:
     """"27 of 27 candidates evaluated, complete; 6 failed, 2 over a limit; 0.8 s"."""
     failed = int(np.sum(table.status == "failed"))
     over = int(np.sum(table.status == "over_limit"))
-    state = "complete" if table.complete else "incomplete (run mbmap sweep again to resume)"
+    state = "complete" if table.complete else "incomplete (Resume evaluates the rest)"
     return (f"{table.n_evaluated} of {table.n_candidates} candidates evaluated, {state}; "
             f"{failed} failed, {over} over a limit; {table.elapsed_seconds:.1f} s")
 
@@ -122,6 +122,26 @@ def define_hint(path: str | None) -> str:
     """What to do when the project holds no sweeps."""
     if not path:
         return ("No sweeps in this project. Sweeps are stored in the project file: save the "
-                "project, then define one with:\n\n    mbmap sweep PROJECT --define SWEEP.json")
-    return (f"No sweeps in this project. Define one with:\n\n    mbmap sweep {shlex.quote(path)} "
-            "--define SWEEP.json\n\nthen press Reload.")
+                "project, then choose a sweep definition (JSON) with Define…, or define one "
+                "with:\n\n    mbmap sweep PROJECT --define SWEEP.json")
+    return ("No sweeps in this project. Choose a sweep definition (JSON) with Define…, or "
+            f"define one with:\n\n    mbmap sweep {shlex.quote(path)} --define SWEEP.json"
+            "\n\nthen press Reload.")
+
+
+def duration(seconds: float) -> str:
+    """"12 s", "4 min", "2.5 h": a rough remaining time."""
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    if seconds < 3600:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def progress_line(progress) -> str:
+    """"1200/10000 candidates, 6 failed, 35/s, ETA 4 min" of a `SweepProgress`."""
+    parts = [f"{progress.done}/{progress.total} candidates", f"{progress.failed} failed",
+             f"{progress.rate:.0f}/s" if progress.rate >= 10 else f"{progress.rate:.1f}/s"]
+    if progress.eta is not None:
+        parts.append(f"ETA {duration(progress.eta)}")
+    return ", ".join(parts)

@@ -57,6 +57,7 @@ class MainWindow(QMainWindow):
         self._default_state = None
         self._document_changed(self.doc.snapshot)
         self.sweep_panel.set_path(self.doc.path)
+        self.sweep_panel.set_modified(self.doc.dirty)
         self._title()
 
     # construction
@@ -195,6 +196,7 @@ class MainWindow(QMainWindow):
         d.dirtyChanged.connect(lambda _d: self._title())
         d.pathChanged.connect(lambda _p: self._title())
         d.pathChanged.connect(self.sweep_panel.set_path)
+        d.dirtyChanged.connect(self.sweep_panel.set_modified)
         self.palette.appendRequested.connect(lambda t: self.insert_module(t, None))
         a.insertRequested.connect(self.insert_module)
         a.moveRequested.connect(self._move)
@@ -465,6 +467,8 @@ class MainWindow(QMainWindow):
             event.ignore()
             return
         self.service.cancel()
+        self.sweep_panel.cancel()
         self.service.wait(5000)
+        self.sweep_panel.runner.wait()
         self.save_layout()
         event.accept()

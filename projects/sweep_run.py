@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from .h5file import load_project, open_file
 from .sweep_eval import evaluate_batch, full_results
 from .sweep_journal import Journal, journal_path
-from .sweep_spec import FIGURES, SweepDefinition, SweepError, parse
+from .sweep_spec import FIGURES, SweepConflict, SweepDefinition, SweepError, parse
 from .sweep_store import GROUP, delete, read_records, store
 
 CHECKPOINT_SECONDS = 60.0
@@ -74,7 +74,8 @@ def define_sweep(project_path, data, *, restart: bool = False,
                  source: str = "sweep definition") -> SweepDefinition:
     """Check the definition `data` (dict or JSON text) against the project and store it. The
     same definition again (or one with another batch_size) keeps its records (a resume); a
-    changed one replaces the stored sweep of that name only with restart=True, else SweepError."""
+    changed one replaces the stored sweep of that name only with restart=True, else
+    SweepConflict."""
     path = os.fspath(project_path)
     project = load_project(path)
     defn = parse(data, project.robot, project.trajectories, source)
@@ -87,9 +88,9 @@ def define_sweep(project_path, data, *, restart: bool = False,
             store(path, defn, old[1], complete=False, elapsed=old[2])
         return defn
     elif old is not None and old[1]:
-        raise SweepError(f"{path}: sweep {defn.name!r} already has {len(old[1])} evaluated "
-                         "candidates of a different definition; use --restart to discard them, "
-                         "or give the new sweep another name")
+        raise SweepConflict(f"{path}: sweep {defn.name!r} already has {len(old[1])} evaluated "
+                            "candidates of a different definition; use --restart to discard "
+                            "them, or give the new sweep another name", defn.name)
     else:
         journal.read()                      # a journal of another definition: refuse
     store(path, defn, {}, complete=False, elapsed=0.0)

@@ -72,6 +72,15 @@ class SweepError(MBMAPError):
     """A sweep definition that cannot be used; the message names the key at fault."""
 
 
+class SweepConflict(SweepError):
+    """A definition that differs from the stored sweep of its name, which has records; `name`
+    is that sweep's name. Storing it needs restart=True (the records are discarded)."""
+
+    def __init__(self, message: str, name: str):
+        super().__init__(message)
+        self.name = name
+
+
 def _fail(source, key, msg):
     raise SweepError(f"{source}: {key}: {msg}")
 

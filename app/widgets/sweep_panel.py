@@ -1,27 +1,37 @@
 """Sweeps: the design sweeps stored in the open project file (`projects.sweep_store`), one at
 a time: its status, every candidate in a sortable table, and one figure against another with
 the Pareto front. A candidate opens as the document's robot (one undo step, made by the
-window on `openRequested`)."""
+window on `openRequested`). *Define…* stores a sweep definition (JSON) in the saved project
+file (`projects.sweep_run.define_sweep`); *Run*/*Resume* evaluates it in a worker thread
+(`app.sweep_runner`) with progress and *Cancel*."""
 from __future__ import annotations
 
+import os
+
 from PySide6.QtCore import QItemSelectionModel, Qt, Signal
-from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QComboBox, QHBoxLayout, QLabel,
-                               QPushButton, QSplitter, QStackedWidget, QTableView, QVBoxLayout,
-                               QWidget)
+from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QComboBox, QFileDialog, QHBoxLayout,
+                               QLabel, QMessageBox, QProgressBar, QPushButton, QSplitter,
+                               QStackedWidget, QTableView, QVBoxLayout, QWidget)
 
 from engine.errors import MBMAPError
+from projects.sweep_run import define_sweep
+from projects.sweep_spec import SweepConflict
 from projects.sweep_store import read_sweep, sweep_names
 
 from .. import sweep_data
+from ..sweep_runner import SweepRunner
 from .sweep_plot import LEGEND, SweepPlot
 from .sweep_table import SweepProxy, SweepTableModel
 
 _ERROR_STYLE = "color: #c00000;"
+DEFINITION_FILTER = "Sweep definitions (*.json);;All files (*)"
 
 
 class SweepPanel(QWidget):
-    """`set_path(path)` with the project file (None or "" for an unsaved project); `reload()`
-    reads it again. Signals: `openRequested(robot, text)` to make a candidate's RobotSpec the
+    """`set_path(path)` with the project file (None or "" for an unsaved project) and
+    `set_modified(dirty)` with its unsaved-changes state; `reload()` reads it again;
+    `define(file)`, `run()`, `cancel()`; `running` while a sweep runs (it rewrites the project
+    file). Signals: `openRequested(robot, text)` to make a candidate's RobotSpec the
     document's robot; `message(text)` for the status bar."""
 
     openRequested = Signal(object, str)
@@ -30,6 +40,7 @@ class SweepPanel(QWidget):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.path = None
+        self.modified = False
         self.table = None            # the SweepTable shown
         self.points = None           # sweep_data.plot_points of the shown axes
         self.model = SweepTableModel(self)
@@ -46,28 +57,59 @@ class SweepPanel(QWidget):
         self.sweeps = QComboBox()
         self.sweeps.setToolTip("The sweeps stored in the project file")
         self.sweeps.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
+        self.define_button = QPushButton("Define…")
+        self.define_button.setToolTip("Store a sweep definition (JSON, format mbmap-sweep) in "
+                                      "the saved project file")
+        self.run_button = QPushButton("Run")
+        self.run_button.setToolTip("Evaluate the candidates of the shown sweep that have no "
+                                   "record yet, in this process (mbmap sweep --workers N is "
+                                   "faster for big sweeps)")
+        self.cancel_button = QPushButton("Cancel")
+        self.cancel_button.setToolTip("Stop the sweep after the batch being evaluated; its "
+                                      "records are kept and Resume evaluates the rest")
         self.reload_button = QPushButton("Reload")
         self.reload_button.setToolTip("Read the sweeps from the project file again (after "
                                       "running mbmap sweep on it)")
         top = QHBoxLayout()
         top.addWidget(QLabel("Sweep:"))
         top.addWidget(self.sweeps, 1)
+        top.addWidget(self.define_button)
         top.addWidget(self.reload_button)
+        self.progress_bar = QProgressBar()
+        self.progress_bar.setToolTip("Candidates evaluated of the shown sweep")
+        self.progress_bar.setFormat("%v/%m")
+        controls = QHBoxLayout()
+        controls.addWidget(self.run_button)
+        controls.addWidget(self.cancel_button)
+        controls.addWidget(self.progress_bar, 1)
+        self.progress_text = QLabel()
+        self.progress_text.setWordWrap(True)
+        self.progress_text.hide()
+        self.feedback = QLabel()
+        self.feedback.setWordWrap(True)
+        self.feedback.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.feedback.hide()
         layout = QVBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
         layout.addLayout(top)
+        layout.addLayout(controls)
+        layout.addWidget(self.progress_text)
+        layout.addWidget(self.feedback)
         layout.addWidget(self.pages, 1)
+        self.runner = SweepRunner(self)
         self.sweeps.currentTextChanged.connect(self._sweep_chosen)
+        self.define_button.clicked.connect(lambda: self.define())
+        self.run_button.clicked.connect(self.run)
+        self.cancel_button.clicked.connect(self.cancel)
         self.reload_button.clicked.connect(self.reload)
+        self.runner.progress.connect(self._progress)
+        self.runner.finished.connect(self._finished)
         self.set_path(None)
 
     def _make_content(self):
         page = QWidget()
         self.status_label = QLabel()
         self.status_label.setWordWrap(True)
-        self.feedback = QLabel()
-        self.feedback.setWordWrap(True)
-        self.feedback.hide()
         self.hide_failed = QCheckBox("Hide failed")
         self.hide_failed.setToolTip("Hide the candidates that failed to assemble or evaluate")
         self.open_button = QPushButton("Open candidate as robot")
@@ -122,7 +164,6 @@ class SweepPanel(QWidget):
         layout = QVBoxLayout(page)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.status_label)
-        layout.addWidget(self.feedback)
         layout.addWidget(split, 1)
         self.hide_failed.toggled.connect(self._filter)
         self.open_button.clicked.connect(lambda: self.open_candidate())
@@ -137,8 +178,14 @@ class SweepPanel(QWidget):
     def set_path(self, path) -> None:
         """Show the sweeps of the project file `path` (keeping the sweep, axes and candidate
         shown when it is the same file again)."""
+        if (path or None) != self.path:
+            self._say(None)
         self.path = path or None
         self.reload()
+
+    def set_modified(self, dirty: bool) -> None:
+        """Whether the document has changes not saved to the project file."""
+        self.modified = bool(dirty)
 
     def reload(self) -> None:
         """Read the sweep names from the file again and show the chosen sweep (the same one
@@ -176,6 +223,7 @@ class SweepPanel(QWidget):
         self.hint.setText(text)
         self.hint.setStyleSheet(_ERROR_STYLE if error else "color: #444;")
         self.pages.setCurrentWidget(self.hint)
+        self._update_buttons()
 
     def show_sweep(self, name: str, keep_view: bool = False) -> bool:
         """Read and show the stored sweep `name`; False (and the error shown) if it cannot."""
@@ -210,6 +258,7 @@ class SweepPanel(QWidget):
             self.select_candidate(before[2])
         else:
             self.open_button.setEnabled(False)
+        self._update_buttons()
         return True
 
     # table and plot
@@ -277,3 +326,130 @@ class SweepPanel(QWidget):
         self._say(f"Opened candidate {index} of sweep {self.table.name!r} as the robot{note} "
                   "(Ctrl+Z brings the previous robot back)", error=status == "failed")
         return True
+
+    # defining and running
+    @property
+    def running(self) -> bool:
+        """True while a sweep runs (it rewrites the project file: do not save over it)."""
+        return self.runner.running
+
+    def _update_buttons(self) -> None:
+        running = self.runner.running
+        table = self.table
+        started = table is not None and not table.complete and table.n_evaluated > 0
+        self.define_button.setEnabled(not running)
+        self.run_button.setText("Resume" if started else "Run")
+        self.run_button.setEnabled(not running and table is not None and not table.complete)
+        self.cancel_button.setEnabled(running and not self.runner.cancelling)
+        if not running:
+            self.progress_bar.setRange(0, table.n_candidates if table is not None else 1)
+            self.progress_bar.setValue(table.n_evaluated if table is not None else 0)
+            self.progress_bar.setTextVisible(table is not None)
+
+    def define(self, file: str | None = None) -> bool:
+        """Store the sweep definition in the JSON `file` (default: ask for one) in the project
+        file and show it; False, with the reason shown, when the project is not saved, the file
+        cannot be read or the definition is refused (and while a sweep runs)."""
+        if self.running:
+            return False
+        if not self.path:
+            self._say("Save the project first: a sweep is stored in the project file", error=True)
+            return False
+        if self.modified:
+            self._say("The project has unsaved changes: save it first (a sweep is stored in the "
+                      "project file and uses the robot as saved)", error=True)
+            return False
+        if file is None:
+            file, _ = QFileDialog.getOpenFileName(self, "Define a sweep", os.path.dirname(self.path),
+                                                  DEFINITION_FILTER)
+            if not file:
+                return False
+        source = os.path.basename(file)
+        try:
+            with open(file, encoding="utf-8") as f:
+                text = f.read()
+            defn = self._define(text, source)
+        except (MBMAPError, OSError, UnicodeDecodeError) as exc:
+            self._say(str(exc), error=True)
+            return False
+        if defn is None:
+            self._say("The stored sweep was kept; give the new definition another name to keep "
+                      "both")
+            return False
+        self.reload()
+        self.sweeps.setCurrentText(defn.name)
+        if self.table is not None and self.table.name == defn.name:
+            left = self.table.n_candidates - self.table.n_evaluated
+            then = ("it is complete" if self.table.complete else
+                    f"Resume evaluates the {left} left" if self.table.n_evaluated else
+                    "Run evaluates them")
+            self._say(f"Sweep {defn.name!r} defined from {source}: {defn.n_candidates} "
+                      f"candidates; {then}")
+        return True
+
+    def _define(self, text: str, source: str):
+        """define_sweep; when the definition changed from the stored sweep of its name, ask
+        whether to discard that one's records (None when not)."""
+        try:
+            return define_sweep(self.path, text, source=source)
+        except SweepConflict as exc:
+            name = exc.name
+        answer = QMessageBox.question(
+            self, "Sweep definition changed",
+            f"The stored sweep {name!r} has evaluated candidates of another definition.\n\n"
+            f"Discard them and start over with the definition in {source}?",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+            QMessageBox.StandardButton.No)
+        if answer != QMessageBox.StandardButton.Yes:
+            return None
+        return define_sweep(self.path, text, restart=True, source=source)
+
+    def run(self) -> bool:
+        """Run (or resume) the shown sweep in a worker thread; False when there is nothing to
+        run or a sweep is already running."""
+        table = self.table
+        if table is None or table.complete or not self.runner.start(self.path, table.name):
+            return False
+        self.progress_text.setText(f"Sweep {table.name!r}: {table.n_evaluated}/"
+                                   f"{table.n_candidates} candidates, starting")
+        self.progress_text.show()
+        self._say(None)
+        self._update_buttons()
+        return True
+
+    def cancel(self) -> None:
+        """Stop the running sweep after the batch being evaluated."""
+        if self.running:
+            self.runner.cancel()
+            self.progress_text.setText(self.progress_text.text() + " — cancelling…")
+            self._update_buttons()
+
+    def _progress(self, progress) -> None:
+        self.progress_bar.setRange(0, progress.total)
+        self.progress_bar.setValue(progress.done)
+        text = f"Sweep {self.runner.name!r}: {sweep_data.progress_line(progress)}"
+        self.progress_text.setText(text + (" — cancelling…" if self.runner.cancelling else ""))
+
+    def _finished(self, run) -> None:
+        """Show the stored table again and say how the run ended."""
+        self.progress_text.hide()
+        if run.path == self.path:
+            self.reload()
+            if run.name in [self.sweeps.itemText(i) for i in range(self.sweeps.count())]:
+                self.sweeps.setCurrentText(run.name)
+        self._update_buttons()
+        s = run.summary
+        if s is None:
+            self._say(f"Sweep {run.name!r} stopped: {run.error}", error=True)
+            return
+        counts = (f"{s.n_evaluated} of {s.n_candidates} candidates evaluated ({s.n_this_run} "
+                  f"in this run, {s.seconds:.1f} s in all); {s.n_failed} failed, "
+                  f"{s.n_over_limit} over a limit")
+        if s.n_evaluated == s.n_candidates:
+            self._say(f"Sweep {run.name!r} complete: {counts}")
+        elif run.cancelled:
+            self._say(f"Sweep {run.name!r} cancelled: {counts}; the records are kept, Resume "
+                      "evaluates the rest")
+        else:
+            self._say(f"Sweep {run.name!r} incomplete: {counts}; " + "; ".join(s.errors),
+                      error=True)

@@ -52,7 +52,9 @@ def make_window(qtbot, settings):
     for w in windows:
         w.doc.undo_stack.setClean()
         w.service.cancel()
+        w.sweep_panel.cancel()
         w.service.wait(5000)
+        w.sweep_panel.runner.wait()
 
 
 def settle(qtbot, window, timeout=10000):

@@ -186,7 +186,7 @@ def test_project_without_sweeps_shows_how_to_define_one(make_window, tmp_path):
     path = _project(tmp_path / "plain.h5")
     assert w.files.open(path)
     assert panel.pages.currentWidget() is panel.hint
-    assert "No sweeps in this project. Define one with:" in panel.hint.text()
+    assert "No sweeps in this project. Choose a sweep definition (JSON) with Define…" in panel.hint.text()
     assert f"mbmap sweep {path} --define SWEEP.json" in panel.hint.text()
     assert panel.sweeps.count() == 0 and not panel.sweeps.isEnabled()
 
