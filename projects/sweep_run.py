@@ -242,6 +242,7 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
         finally:
             if own is not None:
                 own.close()
+            if cluster is not None:
                 cluster.close()
     statuses = [r["status"] for r in records.values()]
     return SweepSummary(name, defn.n_candidates, len(records), n_run, n_resumed,

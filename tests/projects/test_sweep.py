@@ -395,3 +395,15 @@ def test_a_new_batch_size_keeps_the_records(t3_fresh, serial_table):
     s = run_sweep(t3_fresh, serial=True)
     assert s.complete and s.n_resumed == 2 and s.n_this_run == 16
     np.testing.assert_array_equal(read_sweep(t3_fresh).figures, serial_table.figures)
+
+
+def test_command_line_on_a_running_scheduler(t3_fresh, serial_table, client, tmp_path, cli):
+    """`--scheduler ADDRESS`: the sweep runs on an existing cluster, which stays up after."""
+    definition = tmp_path / "sw.json"
+    definition.write_text(json.dumps(forearm()))
+    address = client.scheduler.address
+    code, out, err = cli("sweep", t3_fresh, "--define", definition, "--restart", "--scheduler", address)
+    assert code == 0, err
+    assert "18/18 candidates (18 now" in out and "on dask (2 workers)" in out
+    np.testing.assert_array_equal(read_sweep(t3_fresh).figures, serial_table.figures)
+    assert client.submit(sum, [1, 2]).result() == 3
