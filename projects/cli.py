@@ -392,6 +392,11 @@ def _cmd_sweep(args) -> int:
     try:
         s = run_sweep(args.project, name, scheduler=args.scheduler, workers=args.workers,
                       serial=args.serial, progress=line)
+    except KeyboardInterrupt:
+        line.close()
+        print("mbmap sweep: interrupted; the candidates evaluated so far are kept (run again "
+              "to resume)", file=sys.stderr)
+        return EXIT_INTERRUPTED
     finally:
         line.close()
     _out(args, f"{args.project}: sweep {s.name!r}: {s.n_evaluated}/{s.n_candidates} candidates "
