@@ -39,7 +39,7 @@ def run_mbmap(spec, duration):
     dyn = ActiveDynamics(model)
     inertia = np.diag(dyn.terms(np.zeros(k), np.zeros(k))[0])
     ctrl = pd_controller(reference_for(k), BANDWIDTH ** 2 * inertia, 2 * BANDWIDTH * inertia,
-                         gravity_compensation=lambda q: dyn.terms(q, 0 * q)[1])
+                         gravity_compensation=dyn)
     t0 = time.perf_counter()
     sim = simulate(model, duration, np.zeros(k), reference_for(k)(0.0)[1], effort=ctrl,
                    rate=1000, rtol=RTOL, atol=ATOL)

@@ -65,29 +65,75 @@ class ActiveDynamics:
         s = np.tanh(qd / COULOMB_SMOOTHING)
         return self.viscous * qd + np.where(s > 0, self.c_pos, self.c_neg) * s
 
+    def rest_efforts(self, q):
+        """What holds the robot still at q (k,): gravity, base motion and tool wrench."""
+        tau = evaluate_chunk(self.model, q[None], np.zeros((1, len(q))), np.zeros((1, len(q))),
+                             self.base, reactions=False, warm=self.warm)["tau"]
+        return tau[0]
+
+    def batch_terms(self, q, qd):
+        """(M (N, k, k), h (N, k)) at N states at once (rows of q, qd)."""
+        M = mass_matrix(self.model, q) + np.diag(self.rotor)
+        return M, bias_forces(self.model, q, qd, self.base) + self.friction(qd)
+
+
+class Controller:
+    """An effort law effort(t, q, qd) -> (k,) for one state, with `batch(t (N,), q, qd (N, k))
+    -> (N, k)` giving the same efforts at many states at once (what simulate records at the
+    output samples)."""
+
+    def __init__(self, one, many):
+        self.one, self.batch = one, many
+
+    def __call__(self, t, q, qd):
+        return self.one(t, q, qd)
+
+
+def _references(reference, t):
+    """(q, qd, qdd) (N, k) of reference(t_i) at every sample time t (N,)."""
+    parts = [reference(ti) for ti in t]
+    return tuple(np.array([p[j] for p in parts]) for j in range(3))
+
 
 def pd_controller(reference, kp, kd, *, gravity_compensation=None):
-    """effort = kp (q_ref − q) + kd (qd_ref − qd) [+ gravity(q)]; reference(t) -> (q, qd, qdd)."""
+    """effort = kp (q_ref − q) + kd (qd_ref − qd) [+ gravity(q)]; reference(t) -> (q, qd, qdd).
+    gravity_compensation: None, a function of q (k,), or an ActiveDynamics (its rest efforts,
+    evaluated in one batch at the output samples)."""
     kp, kd = np.asarray(kp, float), np.asarray(kd, float)
+    dyn = gravity_compensation if isinstance(gravity_compensation, ActiveDynamics) else None
+    hold = dyn.rest_efforts if dyn is not None else gravity_compensation
 
-    def effort(t, q, qd):
+    def one(t, q, qd):
         qr, qdr, _ = reference(t)
         tau = kp * (qr - q) + kd * (qdr - qd)
-        if gravity_compensation is not None:
-            tau = tau + gravity_compensation(q)
+        return tau if hold is None else tau + hold(q)
+
+    def many(t, q, qd):
+        qr, qdr, _ = _references(reference, t)
+        tau = kp * (qr - q) + kd * (qdr - qd)
+        if dyn is not None:
+            tau = tau + bias_forces(dyn.model, q, np.zeros_like(q), dyn.base)
+        elif hold is not None:
+            tau = tau + np.array([hold(x) for x in q])
         return tau
-    return effort
+    return Controller(one, many)
 
 
 def computed_torque_controller(dynamics: ActiveDynamics, reference, kp, kd):
     """effort = M (qdd_ref + kp e + kd ė) + h, e = q_ref − q: exact linearisation."""
     kp, kd = np.asarray(kp, float), np.asarray(kd, float)
 
-    def effort(t, q, qd):
+    def one(t, q, qd):
         qr, qdr, qddr = reference(t)
         M, h = dynamics.terms(q, qd)
         return M @ (qddr + kp * (qr - q) + kd * (qdr - qd)) + h
-    return effort
+
+    def many(t, q, qd):
+        qr, qdr, qddr = _references(reference, t)
+        M, h = dynamics.batch_terms(q, qd)
+        v = qddr + kp * (qr - q) + kd * (qdr - qd)
+        return (M @ v[:, :, None])[:, :, 0] + h
+    return Controller(one, many)
 
 
 def trajectory_reference(t, q, qd, qdd):
@@ -118,7 +164,9 @@ def _effort_function(model, effort):
     k = model.n_active
     if effort is None:
         return (lambda t, q, qd: np.zeros(k)), (lambda t, q, qd: np.zeros_like(q))
-    if callable(effort):    # a controller: called once per output sample afterwards
+    if isinstance(effort, Controller):
+        return effort, effort.batch
+    if callable(effort):    # any other effort law: called once per output sample afterwards
         return effort, (lambda t, q, qd: np.array([effort(*a) for a in zip(t, q, qd)]))
     if isinstance(effort, tuple) and len(effort) == 2:
         ts, es = np.asarray(effort[0], float), np.asarray(effort[1], float)
@@ -163,8 +211,7 @@ def simulate(model: Model, duration: float, q0, qd0=None, *, effort=None,
         raise MBMAPError(f"forward dynamics stopped at t = {sol.t[-1]:.6g} s: {sol.message}")
     q, qd = np.ascontiguousarray(sol.y[:k].T), np.ascontiguousarray(sol.y[k:].T)
     eff = tau_batch(t_out, q, qd)
-    M = mass_matrix(model, q) + np.diag(dyn.rotor)
-    h = bias_forces(model, q, qd, base) + dyn.friction(qd)
+    M, h = dyn.batch_terms(q, qd)
     qdd = np.linalg.solve(M, (eff - h)[:, :, None])[:, :, 0]
     res = np.zeros(len(t_out))
     if model.has_loops:

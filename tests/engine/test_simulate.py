@@ -98,3 +98,26 @@ def test_bad_simulation_inputs():
         simulate(model, -1.0, np.zeros(2))
     with pytest.raises(MBMAPError, match="constant effort: expected 2"):
         simulate(model, 0.1, np.zeros(2), effort=np.zeros(3))
+
+
+def test_controllers_batched_efforts_equal_their_per_state_efforts():
+    """What simulate records at the output samples (one batch) is what the integrator saw
+    (one state at a time), for both controllers, on a closed chain with a moving base."""
+    from engine.base_motion import BaseMotion
+    model = robot("seven_bar").build()
+    k = model.n_active
+    base = BaseMotion(omega=(0.0, 0.0, 0.3), accel=(0.2, 0.0, 0.0))
+    dyn = ActiveDynamics(model, base)
+    t = np.linspace(0, 0.5, 51)
+    q = 0.2 * np.sin(2 * np.pi * t)[:, None] * np.ones(k)
+    qd = 0.4 * np.pi * np.cos(2 * np.pi * t)[:, None] * np.ones(k)
+    qdd = -0.8 * np.pi ** 2 * np.sin(2 * np.pi * t)[:, None] * np.ones(k)
+    ref = trajectory_reference(t, q, qd, qdd)
+    states_q, states_qd = q + 0.01, qd - 0.02
+    for ctrl in (computed_torque_controller(dyn, ref, 4.0 * np.ones(k), 3.0 * np.ones(k)),
+                 pd_controller(ref, 4.0 * np.ones(k), 3.0 * np.ones(k), gravity_compensation=dyn),
+                 pd_controller(ref, 4.0 * np.ones(k), 3.0 * np.ones(k),
+                               gravity_compensation=lambda x: dyn.terms(x, 0 * x)[1])):
+        one = np.array([ctrl(*s) for s in zip(t, states_q, states_qd)])
+        np.testing.assert_allclose(ctrl.batch(t, states_q, states_qd), one, rtol=1e-10,
+                                   atol=1e-10 * np.abs(one).max())
