@@ -131,6 +131,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--restart", action="store_true", help="discard the stored records of the "
                    "sweep and start over")
     s.add_argument("--list", action="store_true", help="list the stored sweeps and stop")
+    s.add_argument("--export-definition", metavar="OUT.json", help="write the stored sweep's "
+                   "definition (base robot and task inline) as JSON and stop")
     s.add_argument("--delete", action="store_true", help="delete the sweep named by --name")
     s.add_argument("--quiet", "-q", action="store_true", help="no progress, no summary")
     s.set_defaults(func=_cmd_sweep)
@@ -363,12 +365,18 @@ def _cmd_analyze(args) -> int:
 def _cmd_sweep(args) -> int:
     from .progress import SweepProgressLine
     from .sweep_run import define_sweep, remove_sweep, run_sweep
+    from .sweep_spec import write_definition
     from .sweep_store import read_sweep, sweep_names
     if args.list:
         for name in sweep_names(args.project):
             tab = read_sweep(args.project, name)
             print(f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
                   f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
+        return EXIT_OK
+    if args.export_definition:
+        tab = read_sweep(args.project, args.name)
+        write_definition(tab.definition_text, args.export_definition)
+        _out(args, f"{args.export_definition}: definition of sweep {tab.name!r}")
         return EXIT_OK
     if args.delete:
         if not args.name:

@@ -39,6 +39,7 @@ from module_library.registry import lookup
 from module_library.robot import RobotSpec
 
 from . import robot_json
+from .atomic import atomic_path
 from .project import check_name
 from .trajectory_spec import KINDS, TrajectorySpec
 
@@ -543,6 +544,14 @@ def parse(text_or_dict, base: RobotSpec, project_trajectories=None,
         except json.JSONDecodeError as exc:
             raise SweepError(f"{source}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
     return SweepDefinition(text_or_dict, base, project_trajectories, source)
+
+
+def write_definition(text: str, path) -> None:
+    """Write a definition's JSON text to `path`, indented for reading (atomically)."""
+    with atomic_path(path, "sweep definition") as tmp:
+        with open(tmp, "w", encoding="utf-8") as f:
+            json.dump(json.loads(text), f, indent=1, sort_keys=True)
+            f.write("\n")
 
 
 def load(path, base: RobotSpec, project_trajectories=None) -> SweepDefinition:

@@ -346,6 +346,11 @@ def test_command_line_define_run_list_delete(t3_fresh, tmp_path, cli):
     assert code == 0 and "already complete" in out
     code, out, _ = cli("sweep", t3_fresh, "--list")
     assert code == 0 and out.strip() == "forearm: 18/18 candidates evaluated"
+    exported = tmp_path / "exported.json"
+    code, _, _ = cli("sweep", t3_fresh, "--export-definition", exported)
+    assert code == 0
+    again = parse(exported.read_text(), None, source=str(exported))
+    assert again.sha256 == read_sweep(t3_fresh).sha256 and again.n_candidates == 18
     code, _, err = cli("sweep", t3_fresh, "--delete")
     assert code == 2 and "--name" in err
     code, _, _ = cli("sweep", t3_fresh, "--delete", "--name", "forearm")
