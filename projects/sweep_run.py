@@ -21,7 +21,8 @@ from dataclasses import dataclass, field
 from .h5file import load_project, open_file
 from .sweep_eval import evaluate_batch, full_results
 from .sweep_journal import Journal, journal_path
-from .sweep_spec import FIGURES, SweepConflict, SweepDefinition, SweepError, parse
+from .sweep_spec import FIGURES, SweepDefinition, SweepError, parse
+from .sweep_targets import SweepConflict
 from .sweep_store import GROUP, delete, read_records, store
 
 CHECKPOINT_SECONDS = 60.0

@@ -22,25 +22,24 @@ and the base robot are all a worker needs.
 Parameter targets: "<k>.<param>" (module k, counted from 1), "<type>.<param>" (every module of
 that type), "payload.mass", "payload.com_x|y|z", "actuators.<field>" (every actuator) or
 "actuator<j>.<field>" (active joint j from 1), with <field> one of gear_ratio, rotor_inertia,
-viscous, coulomb. Values are SI (m, rad, kg).
+viscous, coulomb (projects.sweep_targets). Values are SI (m, rad, kg).
 """
 from __future__ import annotations
 
 import hashlib
 import json
-import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from engine.errors import MBMAPError, ModelError
-from engine.model import Actuator
+from engine.errors import MBMAPError
 from module_library.registry import lookup
 from module_library.robot import RobotSpec
 
 from . import robot_json
 from .atomic import atomic_path
 from .project import check_name
+from .sweep_targets import SweepError, Target, count, fail, number
 from .trajectory_spec import KINDS, TrajectorySpec
 
 FORMAT, VERSION = "mbmap-sweep", 1
@@ -48,9 +47,6 @@ _KEYS = {"format", "version", "name", "robot", "sequences", "grid", "samples", "
          "effort_limits", "speed_limits", "rank_by", "keep_best", "batch_size", "reach_samples"}
 _SAMPLE_KEYS = {"method", "count", "seed", "bounds"}
 _TASK_KEYS = {"trajectories", "tool_points", "tool_euler", "duration", "rate"}
-_ACTUATOR_UNITS = {"gear_ratio": "", "rotor_inertia": "kg m^2", "viscous": "N m s/rad",
-                   "coulomb": "N m"}          # rotary joints (a prismatic joint: kg, N s/m, N)
-_ACTUATOR_FIELDS = tuple(_ACTUATOR_UNITS)
 
 # name -> (unit, description, better: "min" or "max")
 FIGURES = {
@@ -67,131 +63,6 @@ FIGURES = {
     "mass": ("kg", "total mass of the robot's bodies (payload excluded)", "min"),
     "min_manipulability": ("m^3", "smallest translational manipulability along the task", "max"),
 }
-
-
-class SweepError(MBMAPError):
-    """A sweep definition that cannot be used; the message names the key at fault."""
-
-
-class SweepConflict(SweepError):
-    """A definition that differs from the stored sweep of its name, which has records; `name`
-    is that sweep's name. Storing it needs restart=True (the records are discarded)."""
-
-    def __init__(self, message: str, name: str):
-        super().__init__(message)
-        self.name = name
-
-
-def _fail(source, key, msg):
-    raise SweepError(f"{source}: {key}: {msg}")
-
-
-def _number(x, source, key) -> float:
-    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-        _fail(source, key, f"expected a finite number, got {x!r}")
-    return float(x)
-
-
-def _count(x, source, key, lowest=1) -> int:
-    if isinstance(x, bool) or not isinstance(x, int) or x < lowest:
-        _fail(source, key, f"expected a whole number >= {lowest}, got {x!r}")
-    return x
-
-
-@dataclass(frozen=True)
-class Target:
-    """One varied parameter. kind: "module" (index, or type for every module of the type),
-    "payload" or "actuator" (joint index, or None for every actuator)."""
-
-    text: str
-    kind: str
-    name: str
-    index: int | None = None
-    type: str | None = None
-
-    @classmethod
-    def parse(cls, text: str, source: str) -> "Target":
-        head, dot, name = str(text).partition(".")
-        if not dot or not name:
-            _fail(source, f"parameter {text!r}", "expected '<module>.<parameter>', "
-                  "'payload.<field>', 'actuators.<field>' or 'actuator<j>.<field>'")
-        if head == "payload":
-            if name not in ("mass", "com_x", "com_y", "com_z"):
-                _fail(source, f"parameter {text!r}", "payload fields are mass, com_x, com_y, com_z")
-            return cls(text, "payload", name)
-        if head == "actuators" or (head.startswith("actuator") and head[8:].isdigit()):
-            if name not in _ACTUATOR_FIELDS:
-                _fail(source, f"parameter {text!r}", f"actuator fields are {', '.join(_ACTUATOR_FIELDS)}")
-            j = None if head == "actuators" else int(head[8:]) - 1
-            if j is not None and j < 0:
-                _fail(source, f"parameter {text!r}", "active joints are counted from 1")
-            return cls(text, "actuator", name, index=j)
-        if head.isdigit():
-            if int(head) < 1:
-                _fail(source, f"parameter {text!r}", "modules are counted from 1")
-            return cls(text, "module", name, index=int(head) - 1)
-        try:
-            mtype = lookup(head)
-        except MBMAPError:
-            _fail(source, f"parameter {text!r}", f"{head!r} is neither a module number nor a "
-                  "module type")
-        try:
-            mtype.parameter(name)
-        except ModelError as exc:
-            _fail(source, f"parameter {text!r}", str(exc))
-        return cls(text, "module", name, type=mtype.name)
-
-    def check_robot(self, robot: RobotSpec, source: str) -> bool:
-        """Whether the target applies to `robot`; raises if it names a module or an active
-        joint it lacks."""
-        if self.kind == "actuator" and self.index is not None:
-            n_active = sum(lookup(m.type).dof for m in robot.modules)
-            if self.index >= n_active:
-                _fail(source, f"parameter {self.text!r}", f"robot {robot.name!r} has only "
-                      f"{n_active} active joints")
-        if self.kind != "module":
-            return True
-        if self.type is not None:
-            return any(m.type == self.type for m in robot.modules)
-        if self.index >= len(robot.modules):
-            _fail(source, f"parameter {self.text!r}", f"robot {robot.name!r} has only "
-                  f"{len(robot.modules)} modules")
-        try:
-            lookup(robot.modules[self.index].type).parameter(self.name)
-        except ModelError as exc:
-            _fail(source, f"parameter {self.text!r}", f"in robot {robot.name!r}: {exc}")
-        return True
-
-    def bounds(self, robot: RobotSpec):
-        """(lower, upper, unit) of the parameter in `robot`, for checking values."""
-        if self.kind == "module":
-            k = self.index if self.type is None else [m.type for m in robot.modules].index(self.type)
-            p = lookup(robot.modules[k].type).parameter(self.name)
-            return p.lower, p.upper, p.unit
-        if self.kind == "payload":
-            return (0.0, math.inf, "kg") if self.name == "mass" else (-math.inf, math.inf, "m")
-        lower = -math.inf if self.name == "gear_ratio" else 0.0
-        return lower, math.inf, _ACTUATOR_UNITS[self.name]
-
-    def apply(self, robot: RobotSpec, value: float) -> RobotSpec:
-        if self.kind == "module":
-            ks = ([self.index] if self.type is None else
-                  [k for k, m in enumerate(robot.modules) if m.type == self.type])
-            for k in ks:
-                robot = robot.with_param(k, self.name, value)
-            return robot
-        if self.kind == "payload":
-            p = robot.payload
-            if self.name == "mass":
-                return replace(robot, payload=replace(p, mass=value))
-            com = list(p.com)
-            com["xyz".index(self.name[-1])] = value
-            return replace(robot, payload=replace(p, com=tuple(com)))
-        n_active = sum(lookup(m.type).dof for m in robot.modules)
-        acts = list(robot.actuators or [Actuator()] * n_active)
-        for j in range(n_active) if self.index is None else [self.index]:
-            acts[j] = replace(acts[j], **{self.name: value})
-        return replace(robot, actuators=tuple(acts))
 
 
 @dataclass(frozen=True)
@@ -241,19 +112,19 @@ class SweepDefinition:
             raise SweepError(f"{source}: unknown key(s) {', '.join(unknown)} (known: "
                              f"{', '.join(sorted(_KEYS))})")
         if data.get("format", FORMAT) != FORMAT:
-            _fail(source, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
+            fail(source, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
         if data.get("version", VERSION) != VERSION:
-            _fail(source, "version", f"this MBMAP reads version {VERSION}, got {data.get('version')!r}")
+            fail(source, "version", f"this MBMAP reads version {VERSION}, got {data.get('version')!r}")
         self.source = source
         self.name = data.get("name", "sweep")
         try:
             check_name(self.name, "sweep")
         except MBMAPError as exc:
-            _fail(source, "name", str(exc))
+            fail(source, "name", str(exc))
         if data.get("robot") is not None:
             base = robot_json.from_dict(data["robot"], f"{source}: robot")
         if base is None:
-            _fail(source, "robot", "no base robot: give one, or define the sweep in a project")
+            fail(source, "robot", "no base robot: give one, or define the sweep in a project")
         self.base = base
         self._parse_sequences(data.get("sequences"))
         self._parse_grid(data.get("grid", {}))
@@ -261,14 +132,14 @@ class SweepDefinition:
         self.targets = [t for t, _ in self.grid] + self.sample_targets
         names = [t.text for t in self.targets]
         if len(set(names)) != len(names):
-            _fail(source, "grid/samples", "a parameter is varied twice: "
+            fail(source, "grid/samples", "a parameter is varied twice: "
                   + ", ".join(sorted({n for n in names if names.count(n) > 1})))
         for label, robot in self.sequences:
             for t in self.targets:
                 t.check_robot(robot, source)
         for t in self.targets:
             if not any(t.check_robot(r, source) for _, r in self.sequences):
-                _fail(source, f"parameter {t.text!r}", "no candidate structure has that module type")
+                fail(source, f"parameter {t.text!r}", "no candidate structure has that module type")
         self._check_values()
         self.tasks = self._parse_task(data.get("task"), project_trajectories or {})
         self._parse_figures(data)
@@ -289,33 +160,33 @@ class SweepDefinition:
             self.sequences = [(_numbers(self.base), self.base)]
             return
         if not isinstance(seqs, list) or not seqs:
-            _fail(self.source, "sequences", "expected a non-empty list of module sequences")
+            fail(self.source, "sequences", "expected a non-empty list of module sequences")
         self.sequences = []
         for k, s in enumerate(seqs):
             try:
                 spec = RobotSpec.from_sequence(s)
             except MBMAPError as exc:
-                _fail(self.source, f"sequences[{k}]", str(exc))
+                fail(self.source, f"sequences[{k}]", str(exc))
             robot = replace(self.base, modules=spec.modules, connections=spec.connections,
                             actuators=None, name=_numbers(spec))
             self.sequences.append((robot.name, robot))
 
     def _parse_grid(self, grid):
         if not isinstance(grid, dict):
-            _fail(self.source, "grid", "expected an object: parameter -> values")
+            fail(self.source, "grid", "expected an object: parameter -> values")
         self.grid = []
         for text, spec in grid.items():
             key = f"grid[{text!r}]"
             if isinstance(spec, dict):
                 if set(spec) != {"from", "to", "count"}:
-                    _fail(self.source, key, "a range is {\"from\": a, \"to\": b, \"count\": n}")
-                values = np.linspace(_number(spec["from"], self.source, key + ".from"),
-                                     _number(spec["to"], self.source, key + ".to"),
-                                     _count(spec["count"], self.source, key + ".count"))
+                    fail(self.source, key, "a range is {\"from\": a, \"to\": b, \"count\": n}")
+                values = np.linspace(number(spec["from"], self.source, key + ".from"),
+                                     number(spec["to"], self.source, key + ".to"),
+                                     count(spec["count"], self.source, key + ".count"))
             elif isinstance(spec, list) and spec:
-                values = np.array([_number(v, self.source, f"{key}[{i}]") for i, v in enumerate(spec)])
+                values = np.array([number(v, self.source, f"{key}[{i}]") for i, v in enumerate(spec)])
             else:
-                _fail(self.source, key, "expected a non-empty list of values or a range object")
+                fail(self.source, key, "expected a non-empty list of values or a range object")
             self.grid.append((Target.parse(text, self.source), values))
         self.n_grid = int(np.prod([len(v) for _, v in self.grid])) if self.grid else 1
 
@@ -325,24 +196,24 @@ class SweepDefinition:
         if spec is None:
             return
         if not isinstance(spec, dict) or set(spec) - _SAMPLE_KEYS or "bounds" not in spec:
-            _fail(self.source, "samples", "expected {\"method\": \"lhs\" or \"random\", "
+            fail(self.source, "samples", "expected {\"method\": \"lhs\" or \"random\", "
                   "\"count\": n, \"seed\": s, \"bounds\": {parameter: [low, high]}}")
         method = spec.get("method", "lhs")
         if method not in ("lhs", "random"):
-            _fail(self.source, "samples.method", f"expected 'lhs' or 'random', got {method!r}")
-        n = _count(spec.get("count"), self.source, "samples.count")
-        seed = _count(spec.get("seed", 0), self.source, "samples.seed", 0)
+            fail(self.source, "samples.method", f"expected 'lhs' or 'random', got {method!r}")
+        n = count(spec.get("count"), self.source, "samples.count")
+        seed = count(spec.get("seed", 0), self.source, "samples.seed", 0)
         bounds = spec["bounds"]
         if not isinstance(bounds, dict) or not bounds:
-            _fail(self.source, "samples.bounds", "expected a non-empty object: parameter -> [low, high]")
+            fail(self.source, "samples.bounds", "expected a non-empty object: parameter -> [low, high]")
         lo_hi = []
         for text, b in bounds.items():
             key = f"samples.bounds[{text!r}]"
             if not isinstance(b, list) or len(b) != 2:
-                _fail(self.source, key, "expected [low, high]")
-            lo, hi = (_number(x, self.source, key) for x in b)
+                fail(self.source, key, "expected [low, high]")
+            lo, hi = (number(x, self.source, key) for x in b)
             if not lo <= hi:
-                _fail(self.source, key, f"low {lo:g} is above high {hi:g}")
+                fail(self.source, key, f"low {lo:g} is above high {hi:g}")
             self.sample_targets.append(Target.parse(text, self.source))
             lo_hi.append((lo, hi))
         self.sample_bounds = np.array(lo_hi)
@@ -363,10 +234,10 @@ class SweepDefinition:
                 lo, hi, unit = target.bounds(robot)
                 bad = values[(values < lo) | (values > hi)]
                 if bad.size:
-                    _fail(self.source, f"parameter {target.text!r}", f"value {bad[0]:g} {unit} is "
+                    fail(self.source, f"parameter {target.text!r}", f"value {bad[0]:g} {unit} is "
                           f"outside its bounds [{lo:g}, {hi:g}] {unit}")
                 if target.kind == "actuator" and target.name == "gear_ratio" and np.any(values == 0):
-                    _fail(self.source, f"parameter {target.text!r}", "a gear ratio must not be zero")
+                    fail(self.source, f"parameter {target.text!r}", "a gear ratio must not be zero")
 
     def _parse_task(self, task, project_trajectories) -> list:
         """[Task]: one per task object (the key "task" holds one object or a list of them)."""
@@ -381,29 +252,29 @@ class SweepDefinition:
                                             "tool_task" if n_tool == 0 else f"tool_task_{n_tool + 1}"))
         names = [n for t in out for n in t.names]
         if len(set(names)) != len(names):
-            _fail(self.source, "task", "a trajectory appears twice in the task")
+            fail(self.source, "task", "a trajectory appears twice in the task")
         return out
 
     def _parse_one_task(self, task, key, project_trajectories, tool_name) -> Task:
         if not isinstance(task, dict) or set(task) - _TASK_KEYS:
-            _fail(self.source, key, "expected {\"trajectories\": [names] or {name: spec}} or "
+            fail(self.source, key, "expected {\"trajectories\": [names] or {name: spec}} or "
                   "{\"tool_points\": [[x, y, z], ...], \"duration\": s, \"rate\": Hz}, or a list of them")
         if ("trajectories" in task) == ("tool_points" in task):
-            _fail(self.source, key, "give either 'trajectories' or 'tool_points'")
+            fail(self.source, key, "give either 'trajectories' or 'tool_points'")
         if "trajectories" in task:
             trajs = task["trajectories"]
             out = {}
             if isinstance(trajs, list) and trajs:
                 for name in trajs:
                     if name not in project_trajectories:
-                        _fail(self.source, f"{key}.trajectories", f"the project has no trajectory "
+                        fail(self.source, f"{key}.trajectories", f"the project has no trajectory "
                               f"{name!r} (has: {', '.join(map(repr, project_trajectories)) or 'none'})")
                     out[name] = project_trajectories[name]
             elif isinstance(trajs, dict) and trajs:
                 for name, spec in trajs.items():
                     out[str(name)] = _trajectory_from_json(spec, f"{self.source}: {key}.trajectories[{name!r}]")
             else:
-                _fail(self.source, f"{key}.trajectories", "expected a non-empty list of project "
+                fail(self.source, f"{key}.trajectories", "expected a non-empty list of project "
                       "trajectory names or an object name -> trajectory spec")
             return Task(out)
         try:
@@ -411,7 +282,7 @@ class SweepDefinition:
         except (TypeError, ValueError):
             pts = None
         if pts is None or pts.ndim != 2 or pts.shape[1] != 3 or len(pts) < 2 or not np.all(np.isfinite(pts)):
-            _fail(self.source, f"{key}.tool_points", "expected at least two points [x, y, z] [m]")
+            fail(self.source, f"{key}.tool_points", "expected at least two points [x, y, z] [m]")
         euler = None
         if task.get("tool_euler") is not None:
             try:
@@ -419,11 +290,11 @@ class SweepDefinition:
             except (TypeError, ValueError):
                 euler = None
             if euler is None or euler.shape != pts.shape or not np.all(np.isfinite(euler)):
-                _fail(self.source, f"{key}.tool_euler", "expected one X-Y-Z Euler triple [rad] per tool point")
-        duration = _number(task.get("duration", 2.0), self.source, f"{key}.duration")
-        rate = _number(task.get("rate", 500.0), self.source, f"{key}.rate")
+                fail(self.source, f"{key}.tool_euler", "expected one X-Y-Z Euler triple [rad] per tool point")
+        duration = number(task.get("duration", 2.0), self.source, f"{key}.duration")
+        rate = number(task.get("rate", 500.0), self.source, f"{key}.rate")
         if duration <= 0 or rate <= 0:
-            _fail(self.source, key, "duration and rate must be positive")
+            fail(self.source, key, "duration and rate must be positive")
         return Task({}, pts, euler, duration, rate, tool_name)
 
     def _task_json(self) -> list:
@@ -441,25 +312,25 @@ class SweepDefinition:
     def _parse_figures(self, data):
         figs = data.get("figures", list(FIGURES))
         if not isinstance(figs, list) or not figs:
-            _fail(self.source, "figures", "expected a non-empty list of figure names")
+            fail(self.source, "figures", "expected a non-empty list of figure names")
         for f in figs:
             if f not in FIGURES:
-                _fail(self.source, "figures", f"unknown figure {f!r} (known: {', '.join(FIGURES)})")
+                fail(self.source, "figures", f"unknown figure {f!r} (known: {', '.join(FIGURES)})")
         self.figures = list(dict.fromkeys(figs))
         self.rank_by = data.get("rank_by", self.figures[0])
         if self.rank_by not in self.figures:
-            _fail(self.source, "rank_by", f"{self.rank_by!r} is not among the figures computed")
-        self.keep_best = _count(data.get("keep_best", 5), self.source, "keep_best", 0)
-        self.batch_size = _count(data.get("batch_size", 20), self.source, "batch_size")
-        self.reach_samples = _count(data.get("reach_samples", 500), self.source, "reach_samples")
+            fail(self.source, "rank_by", f"{self.rank_by!r} is not among the figures computed")
+        self.keep_best = count(data.get("keep_best", 5), self.source, "keep_best", 0)
+        self.batch_size = count(data.get("batch_size", 20), self.source, "batch_size")
+        self.reach_samples = count(data.get("reach_samples", 500), self.source, "reach_samples")
         for key in ("effort_limits", "speed_limits"):
             v = data.get(key)
             if v is not None:
                 if not isinstance(v, list) or not v:
-                    _fail(self.source, key, "expected a list of positive numbers, one per active joint")
-                v = np.array([_number(x, self.source, key) for x in v])
+                    fail(self.source, key, "expected a list of positive numbers, one per active joint")
+                v = np.array([number(x, self.source, key) for x in v])
                 if np.any(v <= 0):
-                    _fail(self.source, key, "limits must be positive")
+                    fail(self.source, key, "limits must be positive")
             setattr(self, key, v)
 
     # candidates ------------------------------------------------------------------------

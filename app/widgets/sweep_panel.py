@@ -15,7 +15,7 @@ from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QComboBox, QFileDia
 
 from engine.errors import MBMAPError
 from projects.sweep_run import define_sweep
-from projects.sweep_spec import SweepConflict
+from projects.sweep_targets import SweepConflict
 from projects.sweep_store import read_sweep, sweep_names
 
 from .. import sweep_data
