@@ -412,3 +412,13 @@ def test_command_line_on_a_running_scheduler(t3_fresh, serial_table, client, tmp
     assert "18/18 candidates (18 now" in out and "on dask (2 workers)" in out
     np.testing.assert_array_equal(read_sweep(t3_fresh).figures, serial_table.figures)
     assert client.submit(sum, [1, 2]).result() == 3
+
+
+def test_without_dask_the_command_says_how_to_install_it(t3_fresh, tmp_path, cli, monkeypatch):
+    definition = tmp_path / "sw.json"
+    definition.write_text(json.dumps(forearm()))
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)
+    code, _, err = cli("sweep", t3_fresh, "--define", definition)
+    assert code == 2 and "pip install 'dask[distributed]'" in err
+    code, _, _ = cli("sweep", t3_fresh, "--serial", "-q")          # serial needs no Dask
+    assert code == 0 and read_sweep(t3_fresh).complete
