@@ -26,8 +26,13 @@ class SweepRun:
     cancelled: bool
 
 
+CHECKPOINT_SECONDS = 5.0   # the table in the file (and the dock) follows the run this often, or
+                           # less often when rewriting the project takes long
+
+
 class _Signals(QObject):
     progress = Signal(object)
+    stored = Signal()
     done = Signal(object)
 
 
@@ -42,7 +47,9 @@ class _Job(QRunnable):
         summary, error = None, ""
         try:
             summary = run_sweep(self.path, self.name, serial=True,
-                                progress=self.signals.progress.emit, cancel=self.cancel_event.is_set)
+                                progress=self.signals.progress.emit, cancel=self.cancel_event.is_set,
+                                checkpoint_seconds=CHECKPOINT_SECONDS,
+                                on_checkpoint=self.signals.stored.emit)
         except (MBMAPError, OSError) as exc:
             error = str(exc)
         except Exception as exc:  # noqa: BLE001 - an internal failure, reported
@@ -54,9 +61,11 @@ class _Job(QRunnable):
 class SweepRunner(QObject):
     """`start(path, name)` runs the stored sweep `name` of the project file `path`; `cancel()`
     stops it after the batch being evaluated (its records are kept). Signals:
-    `progress(SweepProgress)` after every batch, `finished(SweepRun)`."""
+    `progress(SweepProgress)` after every batch, `stored()` when the table so far has been
+    written to the file, `finished(SweepRun)`."""
 
     progress = Signal(object)
+    stored = Signal()
     finished = Signal(object)
 
     def __init__(self, parent=None):
@@ -87,6 +96,7 @@ class SweepRunner(QObject):
         self._cancel = threading.Event()
         job = _Job(path, name, self._cancel)
         job.signals.progress.connect(self.progress)
+        job.signals.stored.connect(self.stored)
         job.signals.done.connect(self._done)
         self._job = job
         self.pool.start(job)

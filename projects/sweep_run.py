@@ -162,12 +162,13 @@ def rank(defn: SweepDefinition, records: dict) -> list:
 
 def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=None,
               workers: int | None = None, serial: bool = False, progress=None, cancel=None,
-              checkpoint_seconds: float = CHECKPOINT_SECONDS) -> SweepSummary:
+              checkpoint_seconds: float = CHECKPOINT_SECONDS, on_checkpoint=None) -> SweepSummary:
     """Evaluate every candidate of the stored sweep `name` (default: the only one) that has no
     record yet. client: an existing dask.distributed Client; else one is made on `scheduler`
     (an address) or on a LocalCluster of `workers` processes; serial=True runs in this process.
-    progress(SweepProgress) after every batch; cancel() -> bool polled between batches. The
-    table is stored even when cancelled, interrupted or when some tasks failed."""
+    progress(SweepProgress) after every batch; cancel() -> bool polled between batches;
+    on_checkpoint() after every checkpoint written to the file. The table is stored even when
+    cancelled, interrupted or when some tasks failed."""
     path = os.fspath(project_path)
     names = stored_names(path)
     if name is None:
@@ -229,6 +230,8 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
                 began = time.perf_counter()
                 store(path, defn, records, complete=False, elapsed=elapsed())
                 journal.remove()
+                if on_checkpoint is not None:
+                    on_checkpoint()
                 # a project with large results takes a while to rewrite: keep that a small share
                 next_store = time.perf_counter() + max(checkpoint_seconds, 10 * (time.perf_counter() - began))
     finally:

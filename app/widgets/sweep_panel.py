@@ -104,6 +104,7 @@ class SweepPanel(QWidget):
         self.reload_button.clicked.connect(self.reload)
         self.runner.progress.connect(self._progress)
         self.runner.finished.connect(self._finished)
+        self.runner.stored.connect(self._checkpoint)
         self.set_path(None)
 
     def _make_content(self):
@@ -429,6 +430,11 @@ class SweepPanel(QWidget):
         self.progress_bar.setValue(progress.done)
         text = f"Sweep {self.runner.name!r}: {sweep_data.progress_line(progress)}"
         self.progress_text.setText(text + (" — cancelling…" if self.runner.cancelling else ""))
+
+    def _checkpoint(self) -> None:
+        """The running sweep's table so far is in the file: show it (view kept)."""
+        if self.table is not None and self.table.name == self.runner.name:
+            self.show_sweep(self.table.name, keep_view=True)
 
     def _finished(self, run) -> None:
         """Show the stored table again and say how the run ended."""

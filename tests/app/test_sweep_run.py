@@ -173,3 +173,18 @@ def test_closing_the_window_stops_the_run_and_keeps_its_records(opened):
     assert panel.runner.pool.activeThreadCount() == 0
     table = read_sweep(opened.doc.path, "s")
     assert 1 <= table.n_evaluated <= 6 and table.complete == (table.n_evaluated == 6)
+
+
+def test_the_table_follows_the_run_at_checkpoints(opened, qtbot, monkeypatch, tmp_path):
+    """With checkpoints after every batch, the dock shows partial tables while it runs."""
+    monkeypatch.setattr(sweep_runner, "CHECKPOINT_SECONDS", 0.0)
+    panel = opened.sweep_panel
+    slow = {"name": "slow", "grid": {"payload.mass": list(range(12))}, "batch_size": 1,
+            "reach_samples": 20000}
+    _choose(monkeypatch, _definition(tmp_path, slow))
+    panel.define_button.click()
+    shown = []
+    panel.runner.stored.connect(lambda: shown.append(panel.table.n_evaluated))
+    _run(qtbot, panel)
+    assert any(0 < n < 12 for n in shown), shown
+    assert shown == sorted(shown) and panel.table.n_evaluated == 12

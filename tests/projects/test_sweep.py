@@ -329,9 +329,11 @@ def test_a_killed_worker_still_yields_every_result_once(t3_fresh, serial_table, 
 
 def test_checkpoints_store_the_table_while_running(t3_fresh):
     define_sweep(t3_fresh, forearm())
-    seen = []
+    seen, checkpoints = [], []
     run_sweep(t3_fresh, serial=True, checkpoint_seconds=0.0,
-              progress=lambda p: seen.append((p.done, read_sweep(t3_fresh).n_evaluated)))
+              progress=lambda p: seen.append((p.done, read_sweep(t3_fresh).n_evaluated)),
+              on_checkpoint=lambda: checkpoints.append(read_sweep(t3_fresh).n_evaluated))
+    assert checkpoints and checkpoints == sorted(checkpoints) and checkpoints[0] == 2
     stored = [s for _, s in seen]
     assert stored == sorted(stored) and 0 < stored[-1] < 18     # the file filled in as it ran
     assert all(s <= done - 2 for done, s in seen)              # stored after the callback
