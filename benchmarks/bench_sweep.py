@@ -21,6 +21,8 @@ import sys
 import tempfile
 import time
 
+import numpy as np
+
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the repo root
 
 from module_library.catalog import t3_776  # noqa: E402
@@ -74,8 +76,9 @@ def main(argv=None) -> int:
         d = run_sweep(dask_path, client=client)
         dask_s = time.perf_counter() - t0
 
-        table = read_sweep(dask_path)
-        same = bool((read_sweep(serial_path).status == table.status).all())
+        table, serial_table = read_sweep(dask_path), read_sweep(serial_path)
+        same = bool((serial_table.status == table.status).all()
+                    and np.array_equal(serial_table.figures, table.figures, equal_nan=True))
         defn = table.definition()
 
         # the scheduler's own per-task cost: trivial tasks, many at once
@@ -119,7 +122,7 @@ def main(argv=None) -> int:
            "serial_s": serial_s, "serial_per_s": serial_rate, "dask_s": dask_s,
            "dask_per_s": dask_rate, "cluster_startup_s": startup_s,
            "scaling_efficiency": dask_rate / serial_rate / args.workers,
-           "same_status": same, "failed": s.n_failed, "over_limit": s.n_over_limit,
+           "same_results": same, "failed": s.n_failed, "over_limit": s.n_over_limit,
            "per_candidate_ms": 1e3 * per_candidate, "task_direct_ms": 1e3 * direct,
            "task_round_trip_ms": 1e3 * round_trip, "trivial_task_ms": 1e3 * trivial_per_task,
            "record_batch_ms": 1e3 * record_batch,
@@ -132,7 +135,7 @@ def main(argv=None) -> int:
           f"({1e3 * per_candidate:.1f} ms each; {s.n_failed} failed, {s.n_over_limit} over a limit)")
     print(f"  dask, {args.workers} workers      {dask_s:8.1f} s   {dask_rate:7.1f} candidates/s "
           f"(cluster start {startup_s:.1f} s, not included)")
-    print(f"  scaling efficiency   {out['scaling_efficiency']:.2f}; same statuses: {same}")
+    print(f"  scaling efficiency   {out['scaling_efficiency']:.2f}; same statuses and figures: {same}")
     print(f"  one task of {args.batch}: {1e3 * direct:.1f} ms direct, {1e3 * round_trip:.1f} ms "
           f"through Dask; trivial task {1e3 * trivial_per_task:.2f} ms; recording a batch "
           f"{1e3 * record_batch:.2f} ms")
