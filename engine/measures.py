@@ -89,7 +89,11 @@ def reach(model: Model, n_samples: int = 500, *, seed: int = 0) -> float:
     lo, hi = joint_ranges(model)
     q = np.random.default_rng(seed).uniform(lo, hi, (n_samples, model.n_active))
     zero = np.zeros_like(q)
-    ev = evaluate_chunk(model, q, zero, zero, None, reactions=False, strict=False)
-    _, p = tool_pose(model, *body_poses(model, ev["q_tree"]))
-    d = np.linalg.norm(p[ev["valid"]] - model.base_position, axis=1)
-    return float(d.max()) if d.size else 0.0
+    farthest = 0.0
+    for start in range(0, n_samples, DEFAULT_CHUNK):
+        sl = slice(start, start + DEFAULT_CHUNK)
+        ev = evaluate_chunk(model, q[sl], zero[sl], zero[sl], None, reactions=False, strict=False)
+        _, p = tool_pose(model, *body_poses(model, ev["q_tree"]))
+        d = np.linalg.norm(p[ev["valid"]] - model.base_position, axis=1)
+        farthest = max(farthest, float(d.max(initial=0.0)))
+    return farthest

@@ -65,3 +65,16 @@ def test_ik_position_only_respects_limits():
     assert res.converged.all()
     assert np.all(res.q >= model.coord_lower[:2]) and np.all(res.q <= model.coord_upper[:2])
     assert np.abs(tool_kinematics(model, res.q)["position"] - target).max() <= 1e-9
+
+
+def test_reach_of_a_chain_that_stands_straight_at_home():
+    """A base revolute and two elbows stand in one straight line at zero angles, the farthest
+    the tool can be from the base origin (triangle inequality): the sampled reach stays below
+    that distance and closes in on it as samples grow."""
+    from engine.measures import reach
+    model = RobotSpec.from_sequence("2 3 3").build()
+    straight = np.linalg.norm(tool_kinematics(model, np.zeros((1, 3)))["position"][0]
+                              - model.base_position)
+    estimates = [reach(model, n) for n in (100, 3000, 100000)]
+    assert all(r <= straight * (1 + 1e-12) for r in estimates)
+    assert estimates == sorted(estimates) and estimates[-1] >= straight * (1 - 1e-4)
