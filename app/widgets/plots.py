@@ -46,7 +46,7 @@ class PlotPanel(QWidget):
         split.addWidget(self.tree)
         split.addWidget(right)
         split.setStretchFactor(1, 1)
-        split.setSizes([100, 600])
+        split.setSizes([130, 570])
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(split)
@@ -91,6 +91,7 @@ class PlotPanel(QWidget):
         groups = {}
         for g in GROUPS:
             node = QTreeWidgetItem([g])
+            node.setToolTip(0, g)
             node.setFlags(node.flags() | Qt.ItemFlag.ItemIsAutoTristate | Qt.ItemFlag.ItemIsUserCheckable)
             groups[g] = node
         for c in cs:
