@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
 
-from engine.errors import MBMAPError
-from engine.evaluate import Result, iter_evaluate, joint_units, labels, result_shapes
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.evaluate import Result, iter_evaluate, joint_units, labels, result_shapes
 
 from . import bridge
 

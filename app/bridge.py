@@ -14,13 +14,13 @@ import tempfile
 
 import numpy as np
 
-from engine import trajectory as traj_lib
-from engine.errors import MBMAPError, ProjectFileError
-from module_library import presets as _presets
-from projects import csv_io, h5file
-from projects.project import Project, check_name, default_trajectory_spec, fingerprint
-from projects.trajectory_spec import KINDS as _KINDS
-from projects.trajectory_spec import TrajectorySpec
+from mbmap.engine import trajectory as traj_lib
+from mbmap.engine.errors import MBMAPError, ProjectFileError
+from mbmap.module_library import presets as _presets
+from mbmap.projects import csv_io, h5file
+from mbmap.projects.project import Project, check_name, default_trajectory_spec, fingerprint
+from mbmap.projects.trajectory_spec import KINDS as _KINDS
+from mbmap.projects.trajectory_spec import TrajectorySpec
 
 PREVIEW_SAMPLES = 1000
 KINDS = tuple(_KINDS)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
-from engine.errors import MBMAPError, ProjectFileError
+from mbmap.engine.errors import MBMAPError, ProjectFileError
 
 from . import bridge
 

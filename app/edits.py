@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from module_library import ModuleSpec
+from mbmap.module_library import ModuleSpec
 
 ZERO = (0.0, 0.0, 0.0)
 

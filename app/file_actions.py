@@ -7,7 +7,7 @@ import os
 from PySide6.QtCore import QObject
 from PySide6.QtWidgets import QDialog, QFileDialog, QMessageBox
 
-from engine.errors import MBMAPError
+from mbmap.engine.errors import MBMAPError
 
 from . import bridge
 from .document import Snapshot

@@ -51,8 +51,8 @@ def ensure_app():
 def initial_document(project_path=None):
     """(Document, error message or None): the project, else the bundled example, else a new
     T3-776-like arm with its default trajectory."""
-    from engine.errors import MBMAPError
-    from module_library import catalog
+    from mbmap.engine.errors import MBMAPError
+    from mbmap.module_library import catalog
 
     from . import bridge
     from .document import Document, Snapshot

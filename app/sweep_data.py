@@ -9,8 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from projects.sweep_spec import FIGURES
-from projects.sweep_store import pareto_front
+from mbmap.projects.sweep_spec import FIGURES
+from mbmap.projects.sweep_store import pareto_front
 
 from . import units
 

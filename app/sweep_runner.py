@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, Signal
 
-from engine.errors import MBMAPError
-from projects.sweep_run import SweepSummary, run_sweep
+from mbmap.engine.errors import MBMAPError
+from mbmap.projects.sweep_run import SweepSummary, run_sweep
 
 
 @dataclass

@@ -8,8 +8,8 @@ from PySide6.QtCore import QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QStackedWidget, QWidget
 
-from engine.errors import MBMAPError
-from module_library import lookup
+from mbmap.engine.errors import MBMAPError
+from mbmap.module_library import lookup
 
 from . import bridge, edits
 from .analysis import AnalysisService, stored_outcome

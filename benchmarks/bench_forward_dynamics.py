@@ -19,8 +19,8 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from engine.simulate import ActiveDynamics, pd_controller, simulate  # noqa: E402
-from module_library.catalog import puma560_from_dh, t3_776  # noqa: E402
+from mbmap.engine.simulate import ActiveDynamics, pd_controller, simulate  # noqa: E402
+from mbmap.module_library.catalog import puma560_from_dh, t3_776  # noqa: E402
 
 RTOL, ATOL, BANDWIDTH = 1e-6, 1e-8, 10.0
 

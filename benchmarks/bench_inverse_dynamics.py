@@ -22,9 +22,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from engine.dynamics import inverse_dynamics, evaluate_chunk  # noqa: E402
-from module_library import ModuleSpec, RobotSpec  # noqa: E402
-from module_library.catalog import puma560_from_dh, t3_776  # noqa: E402
+from mbmap.engine.dynamics import inverse_dynamics, evaluate_chunk  # noqa: E402
+from mbmap.module_library import ModuleSpec, RobotSpec  # noqa: E402
+from mbmap.module_library.catalog import puma560_from_dh, t3_776  # noqa: E402
 from benchmarks.timing import best_of  # noqa: E402
 
 

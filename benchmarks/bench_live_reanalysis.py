@@ -34,11 +34,11 @@ def main(argv=None) -> int:
     from PySide6.QtCore import QSettings
     from PySide6.QtWidgets import QApplication
 
-    from app import bridge
-    from app.document import Document, Snapshot
-    from app.main import ensure_app, wait_for
-    from app.window import MainWindow
-    from module_library.catalog import EXAMPLES
+    from mbmap.app import bridge
+    from mbmap.app.document import Document, Snapshot
+    from mbmap.app.main import ensure_app, wait_for
+    from mbmap.app.window import MainWindow
+    from mbmap.module_library.catalog import EXAMPLES
 
     app = ensure_app()
     robot = EXAMPLES[args.robot]()

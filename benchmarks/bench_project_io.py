@@ -27,10 +27,10 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the repo root
 
-from engine.evaluate import evaluate  # noqa: E402
-from module_library.catalog import t3_776  # noqa: E402
-from projects import h5file  # noqa: E402
-from projects.project import Project, TrajectorySpec  # noqa: E402
+from mbmap.engine.evaluate import evaluate  # noqa: E402
+from mbmap.module_library.catalog import t3_776  # noqa: E402
+from mbmap.projects import h5file  # noqa: E402
+from mbmap.projects.project import Project, TrajectorySpec  # noqa: E402
 from benchmarks.timing import best_of as _best  # noqa: E402
 
 

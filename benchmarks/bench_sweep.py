@@ -25,13 +25,13 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the repo root
 
-from module_library.catalog import t3_776  # noqa: E402
-from projects import h5file  # noqa: E402
-from projects.project import Project  # noqa: E402
-from projects.sweep_eval import evaluate_batch  # noqa: E402
-from projects.sweep_journal import Journal  # noqa: E402
-from projects.sweep_run import define_sweep, run_sweep  # noqa: E402
-from projects.sweep_store import read_sweep  # noqa: E402
+from mbmap.module_library.catalog import t3_776  # noqa: E402
+from mbmap.projects import h5file  # noqa: E402
+from mbmap.projects.project import Project  # noqa: E402
+from mbmap.projects.sweep_eval import evaluate_batch  # noqa: E402
+from mbmap.projects.sweep_journal import Journal  # noqa: E402
+from mbmap.projects.sweep_run import define_sweep, run_sweep  # noqa: E402
+from mbmap.projects.sweep_store import read_sweep  # noqa: E402
 
 
 def definition(n: int, batch: int) -> dict:

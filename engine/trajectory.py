@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from engine.errors import TrajectoryError
+from mbmap.engine.errors import TrajectoryError
 
 __all__ = ["Trajectory", "sample_times", "quintic", "trapezoidal", "spline", "sinusoid",
            "from_samples", "check_limits", "concatenate"]

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from engine.errors import ModelError
-from engine.rotations import euler_xyz_from_matrix, rot_x, rot_z
+from mbmap.engine.errors import ModelError
+from mbmap.engine.rotations import euler_xyz_from_matrix, rot_x, rot_z
 
 from .robot import ModuleSpec, RobotSpec
 from .schema import body_values

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from engine.structure import Cut, Frame, Joint, ModuleStructure
+from mbmap.engine.structure import Cut, Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
 from .planar import R_PLANE, circle_intersection, direction, point

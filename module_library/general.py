@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.rotations import euler_xyz
-from engine.structure import Frame, Joint, ModuleStructure
+from mbmap.engine.rotations import euler_xyz
+from mbmap.engine.structure import Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
 from .schema import angle, body_parameters, joint_limits, length, tube

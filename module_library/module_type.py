@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from engine.errors import ModelError
-from engine.structure import Body, ModuleStructure
+from mbmap.engine.errors import ModelError
+from mbmap.engine.structure import Body, ModuleStructure
 
 from .schema import Parameter, body_mass_properties
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.rotations import rot_x
+from mbmap.engine.rotations import rot_x
 
 # Joint frame of a planar module joint: z along the input y, x along the input x at angle 0.
 R_PLANE = rot_x(-np.pi / 2)

@@ -8,7 +8,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from engine.errors import ModelError, ProjectFileError
+from mbmap.engine.errors import ModelError, ProjectFileError
 
 from .registry import lookup
 

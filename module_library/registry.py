@@ -9,22 +9,22 @@ from __future__ import annotations
 from importlib import import_module
 from importlib.metadata import entry_points
 
-from engine.errors import ModelError
+from mbmap.engine.errors import ModelError
 
 GROUP = "mbmap.modules"
 
 BUILTIN = {
-    "constant_link": "module_library.serial:ConstantLink",
-    "prismatic": "module_library.serial:Prismatic",
-    "base_revolute": "module_library.serial:BaseRevolute",
-    "elbow_revolute": "module_library.serial:ElbowRevolute",
-    "knuckle": "module_library.serial:Knuckle",
-    "wrist": "module_library.serial:Wrist",
-    "parallel_elbow": "module_library.closed:ParallelElbow",
-    "five_bar": "module_library.closed:FiveBar",
-    "seven_bar": "module_library.closed:SevenBar",
-    "spherical_parallel": "module_library.spherical:SphericalParallel",
-    "revolute": "module_library.general:RevoluteJoint",
+    "constant_link": "mbmap.module_library.serial:ConstantLink",
+    "prismatic": "mbmap.module_library.serial:Prismatic",
+    "base_revolute": "mbmap.module_library.serial:BaseRevolute",
+    "elbow_revolute": "mbmap.module_library.serial:ElbowRevolute",
+    "knuckle": "mbmap.module_library.serial:Knuckle",
+    "wrist": "mbmap.module_library.serial:Wrist",
+    "parallel_elbow": "mbmap.module_library.closed:ParallelElbow",
+    "five_bar": "mbmap.module_library.closed:FiveBar",
+    "seven_bar": "mbmap.module_library.closed:SevenBar",
+    "spherical_parallel": "mbmap.module_library.spherical:SphericalParallel",
+    "revolute": "mbmap.module_library.general:RevoluteJoint",
 }
 
 _types: dict | None = None

@@ -8,9 +8,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from engine.base_motion import BaseMotion
-from engine.errors import AssemblyError, ModelError
-from engine.model import Model, Payload, Placement, assemble
+from mbmap.engine.base_motion import BaseMotion
+from mbmap.engine.errors import AssemblyError, ModelError
+from mbmap.engine.model import Model, Payload, Placement, assemble
 
 from .registry import lookup
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from engine.errors import ModelError
+from mbmap.engine.errors import ModelError
 
 KINEMATIC, DYNAMIC = "kinematic", "dynamic"
 

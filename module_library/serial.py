@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-from engine.rotations import euler_xyz, rot_x
-from engine.structure import Frame, Joint, ModuleStructure
+from mbmap.engine.rotations import euler_xyz, rot_x
+from mbmap.engine.structure import Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
 from .schema import Parameter, angle, body_parameters, joint_limits, length, tube
@@ -79,7 +79,7 @@ class Prismatic(ModuleType):
         super().check_consistency(values, where)
         d = np.array([values["dir_x"], values["dir_y"], values["dir_z"]])
         if np.linalg.norm(d) < 1e-9:
-            from engine.errors import ModelError
+            from mbmap.engine.errors import ModelError
             raise ModelError(f"{where}: the slide direction (dir_x, dir_y, dir_z) has zero length")
 
     @classmethod

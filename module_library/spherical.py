@@ -19,9 +19,9 @@ import math
 
 import numpy as np
 
-from engine.errors import ModelError
-from engine.rotations import rot_x, rot_y, rot_z
-from engine.structure import Cut, Frame, Joint, ModuleStructure
+from mbmap.engine.errors import ModelError
+from mbmap.engine.rotations import rot_x, rot_y, rot_z
+from mbmap.engine.structure import Cut, Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
 from .schema import Parameter, angle, body_parameters, length

@@ -1,4 +1,4 @@
-"""`python -m projects` runs the mbmap command line."""
+"""`python -m mbmap.projects` runs the mbmap command line."""
 import sys
 
 from .cli import main

@@ -10,10 +10,10 @@ from dataclasses import replace
 import h5py
 import numpy as np
 
-from engine.errors import MBMAPError
-from engine.measures import workspace_map
-from engine.model import Payload
-from engine.sizing import payload_capacity
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.measures import workspace_map
+from mbmap.engine.model import Payload
+from mbmap.engine.sizing import payload_capacity
 
 from . import robot_json
 from .h5file import load_project, rewrite

@@ -13,7 +13,7 @@ import os
 import secrets
 from contextlib import contextmanager
 
-from engine.errors import ProjectFileError
+from mbmap.engine.errors import ProjectFileError
 
 TMP_MARK = ".tmp-"        # temporary files: .<name>.tmp-<random hex> (matches *.h5.tmp*)
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import importlib
 import os
 import sys
 import traceback
@@ -17,7 +18,7 @@ import warnings
 
 import numpy as np
 
-from engine.errors import MBMAPError, ProjectFileError
+from mbmap.engine.errors import MBMAPError, ProjectFileError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -152,8 +153,8 @@ def _out(args, text: str) -> None:
 
 # ---------------------------------------------------------------- commands
 def _robot_from(args):
-    from module_library.catalog import EXAMPLES
-    from module_library.robot import RobotSpec
+    from mbmap.module_library.catalog import EXAMPLES
+    from mbmap.module_library.robot import RobotSpec
 
     from . import robot_json
     if args.modules is not None:
@@ -297,8 +298,8 @@ def _cmd_import_csv(args) -> int:
 
 def _candidate(text):
     """(label, RobotSpec) from a module sequence, example name, robot JSON or project file."""
-    from module_library.catalog import EXAMPLES
-    from module_library.robot import RobotSpec
+    from mbmap.module_library.catalog import EXAMPLES
+    from mbmap.module_library.robot import RobotSpec
 
     from . import robot_json
     from .h5file import load_project
@@ -426,7 +427,7 @@ def _cmd_gui(args) -> int:
     if args.project is not None and not os.path.exists(args.project):
         raise ProjectFileError(f"{args.project}: no such file")
     try:
-        import app.main as app_main
+        app_main = importlib.import_module("mbmap.app.main")   # Qt only when asked for
     except ImportError as exc:
         print(f"mbmap gui: the desktop app is not available ({exc}); install MBMAP with its GUI "
               "dependencies (PySide6, pyqtgraph)", file=sys.stderr)

@@ -15,12 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from engine import trajectory as tr
-from engine.errors import MBMAPError
-from engine.evaluate import evaluate
-from engine.ik import inverse_kinematics
-from engine.measures import joint_ranges, tool_kinematics
-from engine.sizing import sizing_figures
+from mbmap.engine import trajectory as tr
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.evaluate import evaluate
+from mbmap.engine.ik import inverse_kinematics
+from mbmap.engine.measures import joint_ranges, tool_kinematics
+from mbmap.engine.sizing import sizing_figures
 
 from .atomic import atomic_path
 from .trajectory_spec import default_trajectory_spec

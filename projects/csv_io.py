@@ -22,9 +22,9 @@ import re
 import h5py
 import numpy as np
 
-from engine.errors import MBMAPError, ProjectFileError
-from engine.evaluate import Result
-from engine.trajectory import from_samples
+from mbmap.engine.errors import MBMAPError, ProjectFileError
+from mbmap.engine.evaluate import Result
+from mbmap.engine.trajectory import from_samples
 
 from .atomic import atomic_path
 from .h5file import check_format, open_file

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import h5py
 
-from engine.evaluate import Result
+from mbmap.engine.evaluate import Result
 
 from . import csv_io
 from .atomic import atomic_path

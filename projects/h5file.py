@@ -24,8 +24,8 @@ from contextlib import contextmanager
 import h5py
 import numpy as np
 
-from engine.errors import MBMAPError, ProjectFileError
-from engine.evaluate import Result
+from mbmap.engine.errors import MBMAPError, ProjectFileError
+from mbmap.engine.evaluate import Result
 
 from . import robot_json
 from .atomic import atomic_path, describe_os_error

@@ -14,11 +14,11 @@ import datetime as _dt
 import h5py
 import numpy as np
 
-from engine.errors import ProjectFileError
-from engine.evaluate import RESULT_FIELDS, Result, joint_units, labels, result_shapes
-from engine.model import PRISMATIC, Model
+from mbmap.engine.errors import ProjectFileError
+from mbmap.engine.evaluate import RESULT_FIELDS, Result, joint_units, labels, result_shapes
+from mbmap.engine.model import PRISMATIC, Model
 
-from engine.sizing import SizingAccumulator
+from mbmap.engine.sizing import SizingAccumulator
 
 from . import h5sizing
 from .project import ResultInfo

@@ -7,8 +7,8 @@ from __future__ import annotations
 import h5py
 import numpy as np
 
-from engine.errors import MBMAPError
-from engine.sizing import SizingAccumulator
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.sizing import SizingAccumulator
 
 FIGURES = {
     "peak_effort": ("joint effort", "largest |effort| of each actuator [N m or N]"),

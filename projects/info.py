@@ -6,8 +6,8 @@ import os
 
 import numpy as np
 
-from engine.errors import MBMAPError
-from engine.evaluate import joint_units
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.evaluate import joint_units
 
 from .h5file import load_project
 from .project import Project

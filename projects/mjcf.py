@@ -10,8 +10,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from engine.model import FIXED, REVOLUTE, Model
-from engine.kinematics import zero_placement
+from mbmap.engine.model import FIXED, REVOLUTE, Model
+from mbmap.engine.kinematics import zero_placement
 
 from .atomic import atomic_path
 from .urdf import link_name

@@ -11,8 +11,8 @@ import hashlib
 import re
 from dataclasses import dataclass, field
 
-from engine.errors import MBMAPError, ProjectFileError
-from module_library.robot import RobotSpec
+from mbmap.engine.errors import MBMAPError, ProjectFileError
+from mbmap.module_library.robot import RobotSpec
 
 from . import robot_json
 from .trajectory_spec import TrajectorySpec, default_trajectory_spec

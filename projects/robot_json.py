@@ -16,11 +16,11 @@ import json
 import math
 import os
 
-from engine.base_motion import BaseMotion
-from engine.errors import MBMAPError, ModelError, ProjectFileError
-from engine.model import Actuator, Payload, Placement
-from module_library.registry import lookup
-from module_library.robot import ModuleSpec, RobotSpec
+from mbmap.engine.base_motion import BaseMotion
+from mbmap.engine.errors import MBMAPError, ModelError, ProjectFileError
+from mbmap.engine.model import Actuator, Payload, Placement
+from mbmap.module_library.registry import lookup
+from mbmap.module_library.robot import ModuleSpec, RobotSpec
 
 FORMAT = "mbmap-robot"
 VERSION = 1

@@ -14,9 +14,9 @@ from __future__ import annotations
 import os
 import time
 
-from engine.dynamics import DEFAULT_CHUNK
-from engine.errors import MBMAPError, ProjectFileError
-from engine.evaluate import iter_evaluate
+from mbmap.engine.dynamics import DEFAULT_CHUNK
+from mbmap.engine.errors import MBMAPError, ProjectFileError
+from mbmap.engine.evaluate import iter_evaluate
 
 from .h5file import load_project, rewrite
 from .h5results import ResultWriter

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.errors import MBMAPError
-from engine.simulate import (ActiveDynamics, computed_torque_controller, simulate,
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.simulate import (ActiveDynamics, computed_torque_controller, simulate,
                              trajectory_reference)
 
 from .h5file import load_project, save_project

@@ -19,11 +19,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from engine.errors import MBMAPError
-from engine.evaluate import evaluate
-from engine.measures import reach
-from engine.rotations import euler_xyz
-from engine.sizing import trajectory_sizing
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.evaluate import evaluate
+from mbmap.engine.measures import reach
+from mbmap.engine.rotations import euler_xyz
+from mbmap.engine.sizing import trajectory_sizing
 
 from .compare import ToolTask, follow_tool_task
 from .sweep_spec import SweepDefinition, parse

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import os
 
-from engine.errors import ProjectFileError
+from mbmap.engine.errors import ProjectFileError
 
 from .atomic import describe_os_error
 

@@ -32,9 +32,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from engine.errors import MBMAPError
-from module_library.registry import lookup
-from module_library.robot import RobotSpec
+from mbmap.engine.errors import MBMAPError
+from mbmap.module_library.registry import lookup
+from mbmap.module_library.robot import RobotSpec
 
 from . import robot_json
 from .atomic import atomic_path

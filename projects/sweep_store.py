@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import h5py
 import numpy as np
 
-from engine.errors import ProjectFileError
+from mbmap.engine.errors import ProjectFileError
 
 from . import robot_json
 from .h5file import check_format, load_project, open_file, rewrite

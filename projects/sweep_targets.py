@@ -6,10 +6,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from engine.errors import MBMAPError, ModelError
-from engine.model import Actuator
-from module_library.registry import lookup
-from module_library.robot import RobotSpec
+from mbmap.engine.errors import MBMAPError, ModelError
+from mbmap.engine.model import Actuator
+from mbmap.module_library.registry import lookup
+from mbmap.module_library.robot import RobotSpec
 
 ACTUATOR_UNITS = {"gear_ratio": "", "rotor_inertia": "kg m^2", "viscous": "N m s/rad",
                   "coulomb": "N m"}           # rotary joints (a prismatic joint: kg, N s/m, N)

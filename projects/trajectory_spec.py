@@ -24,10 +24,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine import trajectory as tr
-from engine.errors import TrajectoryError
-from engine.evaluate import joint_units
-from engine.model import Model
+from mbmap.engine import trajectory as tr
+from mbmap.engine.errors import TrajectoryError
+from mbmap.engine.evaluate import joint_units
+from mbmap.engine.model import Model
 
 KINDS = {
     "quintic": (("q0", "q1", "duration"), ()),

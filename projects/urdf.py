@@ -17,8 +17,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from engine.model import FIXED, PRISMATIC, REVOLUTE, Model
-from engine.kinematics import zero_placement
+from mbmap.engine.model import FIXED, PRISMATIC, REVOLUTE, Model
+from mbmap.engine.kinematics import zero_placement
 
 from .atomic import atomic_path
 

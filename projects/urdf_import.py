@@ -12,11 +12,11 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from engine.errors import ProjectFileError
-from engine.model import Placement
-from engine.rotations import euler_xyz_from_matrix
-from module_library.schema import body_values
-from module_library.robot import ModuleSpec, RobotSpec
+from mbmap.engine.errors import ProjectFileError
+from mbmap.engine.model import Placement
+from mbmap.engine.rotations import euler_xyz_from_matrix
+from mbmap.module_library.schema import body_values
+from mbmap.module_library.robot import ModuleSpec, RobotSpec
 
 
 def _vec(text, n=3, where=""):

@@ -7,8 +7,8 @@ RNEA and the virtual-work projection."""
 import numpy as np
 import pinocchio as pin
 
-from engine.kinematics import zero_placement
-from engine.model import FIXED, PRISMATIC, REVOLUTE
+from mbmap.engine.kinematics import zero_placement
+from mbmap.engine.model import FIXED, PRISMATIC, REVOLUTE
 
 
 def to_pinocchio(model):

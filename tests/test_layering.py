@@ -18,9 +18,15 @@ def imports(path: Path):
     tree = ast.parse(path.read_text(encoding="utf-8"))
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            yield from (a.name.split(".")[0] for a in node.names)
+            yield from (_layer_of(a.name) for a in node.names)
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            yield node.module.split(".")[0]
+            yield _layer_of(node.module)
+
+
+def _layer_of(module: str) -> str:
+    """The top-level name an import reaches: `mbmap.engine.tree` -> `engine`, `h5py.h5f` -> `h5py`."""
+    parts = module.split(".")
+    return parts[1] if parts[0] == "mbmap" and len(parts) > 1 else parts[0]
 
 
 @pytest.mark.parametrize("layer", sorted(FORBIDDEN))
@@ -33,7 +39,7 @@ def test_source_imports(layer):
 
 
 def test_engine_import_pulls_in_no_gui_or_hdf5():
-    code = ("import sys, engine.evaluate, engine.actuator_space, module_library.catalog; "
+    code = ("import sys, mbmap.engine.evaluate, mbmap.engine.actuator_space, mbmap.module_library.catalog; "
             "print(sorted(m for m in ('PySide6', 'pyqtgraph', 'h5py') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True)

@@ -12,8 +12,8 @@ from PySide6.QtGui import QBrush, QColor
 from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QHeaderView, QLabel, QTableWidget,
                                QTableWidgetItem, QVBoxLayout, QWidget)
 
-from engine.errors import ModelError
-from engine.model import Actuator
+from mbmap.engine.errors import ModelError
+from mbmap.engine.model import Actuator
 
 from ..curves import short_label
 from .fields import error_label

@@ -11,10 +11,10 @@ from PySide6.QtWidgets import (QAbstractItemView, QApplication, QHBoxLayout, QLa
                                QPushButton, QTableWidget, QTableWidgetItem, QTabWidget,
                                QVBoxLayout, QWidget)
 
-from engine.errors import MBMAPError
-from engine.measures import workspace_map
-from module_library import RobotSpec, lookup
-from projects.compare import FIGURES, compare
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.measures import workspace_map
+from mbmap.module_library import RobotSpec, lookup
+from mbmap.projects.compare import FIGURES, compare
 
 from .plot_style import style_plot
 

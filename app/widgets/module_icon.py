@@ -12,9 +12,9 @@ import numpy as np
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QColor, QIcon, QPainter, QPen, QPixmap
 
-from engine.errors import MBMAPError
-from engine.evaluate import evaluate
-from module_library import ModuleSpec, RobotSpec
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.evaluate import evaluate
+from mbmap.module_library import ModuleSpec, RobotSpec
 
 COLOURS = ("#4a78c2", "#d9822b", "#3f9e5a", "#b8494b", "#7d5cb8", "#8c6d46", "#c25aa6")
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFormLayout, QLabel, QLineEdit,
                                QRadioButton, QVBoxLayout, QWizard, QWizardPage)
 
-from engine.errors import MBMAPError
-from module_library import RobotSpec
-from module_library.catalog import EXAMPLES
+from mbmap.engine.errors import MBMAPError
+from mbmap.module_library import RobotSpec
+from mbmap.module_library.catalog import EXAMPLES
 
 from .. import bridge
 from .trajectory_editor import TITLES, convert

@@ -7,9 +7,9 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (QComboBox, QFileDialog, QGridLayout, QGroupBox, QHBoxLayout,
                                QLabel, QMessageBox, QPushButton, QScrollArea, QVBoxLayout, QWidget)
 
-from engine.errors import MBMAPError
-from module_library import lookup
-from module_library.schema import DYNAMIC, KINEMATIC
+from mbmap.engine.errors import MBMAPError
+from mbmap.module_library import lookup
+from mbmap.module_library.schema import DYNAMIC, KINEMATIC
 
 from .. import bridge, units
 from .fields import BAD_FIELD, NumberField, error_label, reset_button

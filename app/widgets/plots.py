@@ -8,7 +8,7 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QLabel, QSizePolicy, QSplitter, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
-from engine.evaluate import joint_units
+from mbmap.engine.evaluate import joint_units
 
 from .. import units
 from ..curves import AXIS, GROUPS, curves, default_checked

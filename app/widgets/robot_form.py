@@ -8,8 +8,8 @@ import numpy as np
 from PySide6.QtCore import Signal
 from PySide6.QtWidgets import QFormLayout, QGroupBox, QLabel, QScrollArea, QVBoxLayout, QWidget
 
-from engine.base_motion import BaseMotion
-from engine.model import Payload, Placement
+from mbmap.engine.base_motion import BaseMotion
+from mbmap.engine.model import Payload, Placement
 
 from .fields import NumberField, VectorField, error_label
 

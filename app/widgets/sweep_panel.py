@@ -13,10 +13,10 @@ from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QComboBox, QFileDia
                                QLabel, QMessageBox, QProgressBar, QPushButton, QSplitter,
                                QStackedWidget, QTableView, QVBoxLayout, QWidget)
 
-from engine.errors import MBMAPError
-from projects.sweep_run import define_sweep
-from projects.sweep_targets import SweepConflict
-from projects.sweep_store import read_sweep, sweep_names
+from mbmap.engine.errors import MBMAPError
+from mbmap.projects.sweep_run import define_sweep
+from mbmap.projects.sweep_targets import SweepConflict
+from mbmap.projects.sweep_store import read_sweep, sweep_names
 
 from .. import sweep_data
 from ..sweep_runner import SweepRunner

@@ -12,8 +12,8 @@ from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFileDialog, QFormLayo
                                QMessageBox, QPushButton, QSplitter, QTableWidget,
                                QTableWidgetItem, QVBoxLayout, QWidget)
 
-from engine.errors import MBMAPError
-from engine.evaluate import joint_units
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.evaluate import joint_units
 
 from .. import bridge, units
 from .fields import error_label

@@ -15,19 +15,16 @@ the creation times recorded in the files.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-if importlib.util.find_spec("projects") is None:         # a source tree, not installed
-    sys.path.insert(0, os.path.dirname(os.path.dirname(HERE)))
 
-from module_library.catalog import EXAMPLES  # noqa: E402
-from projects import h5file, runner  # noqa: E402
-from projects.project import Project, TrajectorySpec  # noqa: E402
-from projects.sweep_run import define_sweep, run_sweep  # noqa: E402
-from projects.trajectory_spec import default_ranges  # noqa: E402
+from mbmap.module_library.catalog import EXAMPLES  
+from mbmap.projects import h5file, runner  
+from mbmap.projects.project import Project, TrajectorySpec  
+from mbmap.projects.sweep_run import define_sweep, run_sweep  
+from mbmap.projects.trajectory_spec import default_ranges  
 
 RATE = 100.0            # Hz: 201 samples per 2 s trajectory (each file ~0.5 MB or less)
 

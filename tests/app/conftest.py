@@ -28,9 +28,9 @@ def settings(tmp_path):
 @pytest.fixture
 def make_window(qtbot, settings):
     """make_window(robot=None, spec=None) -> a shown MainWindow whose first preview is done."""
-    from app.document import Document, Snapshot
-    from app.main import initial_document
-    from app.window import MainWindow
+    from mbmap.app.document import Document, Snapshot
+    from mbmap.app.main import initial_document
+    from mbmap.app.window import MainWindow
 
     windows = []
 
@@ -38,7 +38,7 @@ def make_window(qtbot, settings):
         if robot is None:
             doc, _ = initial_document(None)
         else:
-            from app import bridge
+            from mbmap.app import bridge
             spec = spec or bridge.default_spec(robot.build())
             doc = Document(Snapshot(robot, (("default", spec),), "default"))
         w = MainWindow(doc, settings=settings, restore_layout=False)

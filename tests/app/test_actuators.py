@@ -6,9 +6,9 @@ from dataclasses import replace
 import numpy as np
 from PySide6.QtCore import Qt
 
-from engine.evaluate import evaluate
-from engine.model import Actuator
-from module_library import RobotSpec
+from mbmap.engine.evaluate import evaluate
+from mbmap.engine.model import Actuator
+from mbmap.module_library import RobotSpec
 
 G, JM = 50.0, 1.0e-4            # gear ratio, rotor inertia [kg m²]
 

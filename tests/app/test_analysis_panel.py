@@ -1,9 +1,9 @@
 """Design analysis dock: reach map (workspace_map) and candidate comparison (projects.compare)."""
 import numpy as np
 
-from app.widgets.analysis_panel import CURRENT, REACH_SAMPLES, AnalysisPanel
-from module_library import RobotSpec
-from projects.compare import FIGURES
+from mbmap.app.widgets.analysis_panel import CURRENT, REACH_SAMPLES, AnalysisPanel
+from mbmap.module_library import RobotSpec
+from mbmap.projects.compare import FIGURES
 
 
 def test_dock_exists_and_follows_the_robot(make_window):

@@ -5,7 +5,7 @@ import numpy as np
 from PySide6.QtCore import QMimeData, QPoint, Qt
 from PySide6.QtGui import QDropEvent
 
-from module_library import RobotSpec, all_types
+from mbmap.module_library import RobotSpec, all_types
 
 
 def test_palette_lists_every_registered_type_with_picture_and_filter(make_window):

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from PySide6.QtWidgets import QDialog, QFileDialog, QMessageBox
 
-from app.widgets.new_wizard import NewProjectWizard
-from module_library import RobotSpec
+from mbmap.app.widgets.new_wizard import NewProjectWizard
+from mbmap.module_library import RobotSpec
 
 
 def test_wizard_accepts_a_module_sequence(qtbot):

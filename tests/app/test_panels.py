@@ -3,8 +3,8 @@ import math
 
 import numpy as np
 
-from app.main import run_gui
-from module_library import RobotSpec
+from mbmap.app.main import run_gui
+from mbmap.module_library import RobotSpec
 
 
 def test_trajectory_editor_kind_table_and_preview(make_window, wait_shown):

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from module_library import RobotSpec, lookup
+from mbmap.module_library import RobotSpec, lookup
 
 
 def _field(w, name):

@@ -3,8 +3,8 @@ import time
 
 from PySide6.QtWidgets import QApplication
 
-from app import bridge
-from module_library import RobotSpec
+from mbmap.app import bridge
+from mbmap.module_library import RobotSpec
 
 
 def test_full_run_reports_progress_and_result(make_window, qtbot):

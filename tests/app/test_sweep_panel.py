@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPointF, Qt
 
-from app.widgets.sweep_panel import SweepPanel
-from module_library import RobotSpec
-from projects.h5file import save_project
-from projects.project import Project
-from projects.sweep_run import define_sweep, run_sweep
-from projects.sweep_store import pareto_front, read_sweep
+from mbmap.app.widgets.sweep_panel import SweepPanel
+from mbmap.module_library import RobotSpec
+from mbmap.projects.h5file import save_project
+from mbmap.projects.project import Project
+from mbmap.projects.sweep_run import define_sweep, run_sweep
+from mbmap.projects.sweep_store import pareto_front, read_sweep
 
 FOREARM = {"name": "forearm", "grid": {"2.l1": [0.5, 0.6, 0.7], "2.r6": [0.5, 0.6],
                                        "payload.mass": [0.1, 4.8]},

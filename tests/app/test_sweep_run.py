@@ -9,12 +9,12 @@ from types import SimpleNamespace
 import pytest
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
-from app import sweep_data, sweep_runner
-from module_library import catalog
-from projects.h5file import save_project
-from projects.project import Project
-from projects.sweep_run import define_sweep, run_sweep
-from projects.sweep_store import read_sweep, sweep_names
+from mbmap.app import sweep_data, sweep_runner
+from mbmap.module_library import catalog
+from mbmap.projects.h5file import save_project
+from mbmap.projects.project import Project
+from mbmap.projects.sweep_run import define_sweep, run_sweep
+from mbmap.projects.sweep_store import read_sweep, sweep_names
 
 SWEEP = {"name": "s", "grid": {"payload.mass": [0, 1, 2], "2.L_out": [0.5, 0.6]}, "batch_size": 1}
 

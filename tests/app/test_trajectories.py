@@ -6,10 +6,10 @@ import shutil
 import numpy as np
 from PySide6.QtWidgets import QFileDialog
 
-from app import bridge
-from app.main import EXAMPLE
-from module_library import RobotSpec
-from projects.h5file import load_project, read_result
+from mbmap.app import bridge
+from mbmap.app.main import EXAMPLE
+from mbmap.module_library import RobotSpec
+from mbmap.projects.h5file import load_project, read_result
 
 
 def _names(w):

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from PySide6.QtWidgets import QLabel
 
-from app.gl_support import gl_available
-from app.widgets.module_icon import module_pixmap
-from module_library import RobotSpec, all_types
+from mbmap.app.gl_support import gl_available
+from mbmap.app.widgets.module_icon import module_pixmap
+from mbmap.module_library import RobotSpec, all_types
 
 
 def test_module_pictures_are_drawn():

@@ -3,7 +3,7 @@
 It reads only the model's per-body arrays and shares no code with engine.tree."""
 import numpy as np
 
-from engine.model import PRISMATIC, REVOLUTE
+from mbmap.engine.model import PRISMATIC, REVOLUTE
 
 
 def _rz(a):

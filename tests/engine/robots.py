@@ -2,10 +2,10 @@
 a small chain), random smooth trajectories, consistent random base motion and payloads."""
 import numpy as np
 
-from engine.base_motion import BaseMotion
-from engine.model import PRISMATIC, Payload
-from module_library import RobotSpec
-from module_library.catalog import t3_776
+from mbmap.engine.base_motion import BaseMotion
+from mbmap.engine.model import PRISMATIC, Payload
+from mbmap.module_library import RobotSpec
+from mbmap.module_library.catalog import t3_776
 
 CHAINS = {"constant_link": "2 0 3", "prismatic": "1 3", "base_revolute": "2 3",
           "elbow_revolute": "3 3", "knuckle": "2 4", "wrist": "2 5",

@@ -9,12 +9,12 @@ import pytest
 
 pin = pytest.importorskip("pinocchio")
 
-from engine.dynamics import evaluate_chunk, inverse_dynamics  # noqa: E402
-from engine.errors import AssemblyError, SingularityError  # noqa: E402
-from engine.evaluate import evaluate  # noqa: E402
-from engine.actuator_space import mass_matrix  # noqa: E402
-from engine.model import Payload, Placement  # noqa: E402
-from module_library import ModuleSpec, RobotSpec, lookup  # noqa: E402
+from mbmap.engine.dynamics import evaluate_chunk, inverse_dynamics  # noqa: E402
+from mbmap.engine.errors import AssemblyError, SingularityError  # noqa: E402
+from mbmap.engine.evaluate import evaluate  # noqa: E402
+from mbmap.engine.actuator_space import mass_matrix  # noqa: E402
+from mbmap.engine.model import Payload, Placement  # noqa: E402
+from mbmap.module_library import ModuleSpec, RobotSpec, lookup  # noqa: E402
 from tests.pinocchio_models import closed_route, to_pinocchio  # noqa: E402
 
 SERIAL = ["constant_link", "prismatic", "base_revolute", "elbow_revolute", "knuckle", "wrist"]

@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from engine.actuator_space import forward_acceleration
-from engine.errors import AssemblyError, ConditioningWarning, SingularityError
-from engine.evaluate import evaluate
-from module_library import ModuleSpec, RobotSpec, lookup
+from mbmap.engine.actuator_space import forward_acceleration
+from mbmap.engine.errors import AssemblyError, ConditioningWarning, SingularityError
+from mbmap.engine.evaluate import evaluate
+from mbmap.module_library import ModuleSpec, RobotSpec, lookup
 
 from . import planar_closed_form as pcf
 from .robots import base_motion, payload, robot, smooth_motion
@@ -187,8 +187,8 @@ def test_near_singular_pose_warns():
 def test_block_inverse_for_loops_solved_one_after_another():
     """The seven-bar's passive Jacobian is block lower-triangular (loop E, then loop H): the
     block inverse equals the full one (1e-12 relative)."""
-    from engine.planar_closure import closure_kernel
-    from engine.smallmat import inverse
+    from mbmap.engine.planar_closure import closure_kernel
+    from mbmap.engine.smallmat import inverse
     model = RobotSpec((ModuleSpec("seven_bar"),)).build()
     kernel = closure_kernel(model.modules[0].structure)
     assert kernel.blocks == [([0, 1], [0, 1]), ([2, 3], [2, 3])]

@@ -8,10 +8,10 @@ import zlib
 import numpy as np
 import pytest
 
-from engine.actuator_space import bias_forces, mass_matrix
-from engine.base_motion import BaseMotion
-from engine.dynamics import base_frame_motion, evaluate_chunk, inverse_dynamics
-from engine.evaluate import evaluate
+from mbmap.engine.actuator_space import bias_forces, mass_matrix
+from mbmap.engine.base_motion import BaseMotion
+from mbmap.engine.dynamics import base_frame_motion, evaluate_chunk, inverse_dynamics
+from mbmap.engine.evaluate import evaluate
 
 from .oracle import rnea_one
 from .robots import ALL, base_motion, payload, robot, smooth_motion
@@ -131,7 +131,7 @@ def test_still_base_equals_no_base():
 def test_bias_splits_into_coriolis_and_gravity(name):
     """h(q, qd) = Coriolis/centrifugal(q, qd) + gravity(q) on a still base without a tool
     wrench, and the Coriolis part is quadratic in the rates; 1e-9 relative."""
-    from engine.actuator_space import coriolis_forces, gravity_forces
+    from mbmap.engine.actuator_space import coriolis_forces, gravity_forces
     rng = np.random.default_rng(8)
     model = robot(name).build()
     t = np.linspace(0, 1, 20)

@@ -4,10 +4,10 @@ kinematics (serial and closed-chain arms)."""
 import numpy as np
 import pytest
 
-from engine.ik import inverse_kinematics
-from engine.measures import condition_number, manipulability, tool_kinematics, workspace_map
-from module_library import ModuleSpec, RobotSpec
-from module_library.catalog import puma560_from_dh, t3_776
+from mbmap.engine.ik import inverse_kinematics
+from mbmap.engine.measures import condition_number, manipulability, tool_kinematics, workspace_map
+from mbmap.module_library import ModuleSpec, RobotSpec
+from mbmap.module_library.catalog import puma560_from_dh, t3_776
 
 
 def two_link():
@@ -71,7 +71,7 @@ def test_reach_of_a_chain_that_stands_straight_at_home():
     """A base revolute and two elbows stand in one straight line at zero angles, the farthest
     the tool can be from the base origin (triangle inequality): the sampled reach stays below
     that distance and closes in on it as samples grow."""
-    from engine.measures import reach
+    from mbmap.engine.measures import reach
     model = RobotSpec.from_sequence("2 3 3").build()
     straight = np.linalg.norm(tool_kinematics(model, np.zeros((1, 3)))["position"][0]
                               - model.base_position)

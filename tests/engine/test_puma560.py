@@ -7,11 +7,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from engine.actuator_space import mass_matrix
-from engine.base_motion import BaseMotion
-from engine.dynamics import inverse_dynamics
-from engine.model import Payload
-from module_library.catalog import puma560_from_dh
+from mbmap.engine.actuator_space import mass_matrix
+from mbmap.engine.base_motion import BaseMotion
+from mbmap.engine.dynamics import inverse_dynamics
+from mbmap.engine.model import Payload
+from mbmap.module_library.catalog import puma560_from_dh
 
 REL = 1e-9
 
@@ -61,7 +61,7 @@ def test_payload_as_tool_wrench_matches_static_payload(ref, spec):
     model_mass = replace(spec, payload=Payload(mass=5.0, com=(0, 0, 0.1))).build()
     tau_mass = inverse_dynamics(model_mass, q, 0 * q, 0 * q)
     # weight in the tool frame depends on q: compare per sample through the world frame
-    from engine.evaluate import evaluate
+    from mbmap.engine.evaluate import evaluate
     res = evaluate(spec.build(), np.arange(len(q)) * 1.0, q, 0 * q, 0 * q)
     R_tool = res["tool_rotation"]
     f_tool = np.einsum("nji,j->ni", R_tool, [0, 0, -9.81 * 5.0])   # weight, tool frame
@@ -83,7 +83,7 @@ def test_moving_base(ref, spec):
 
 def test_moving_base_wrench(ref, spec):
     """The wrench the base applies to the first module equals Pinocchio's free-flyer wrench."""
-    from engine.evaluate import evaluate
+    from mbmap.engine.evaluate import evaluate
     s = ref["samples"]["base_motion"]
     twist = np.array(s["base_twist"])
     base = BaseMotion(omega=twist[:, 3:], omega_dot=np.array(s["base_acc_pin"])[:, 3:],
@@ -110,13 +110,13 @@ def test_chunking_does_not_change_results(ref, spec):
 def test_actuator_model_against_the_shipped_puma(ref, spec):
     """The PUMA as shipped by the Robotics Toolbox (rotor inertia, gear ratio, viscous and
     asymmetric Coulomb friction on): our actuator model reproduces it; 1e-9 relative."""
-    from engine.model import Actuator
+    from mbmap.engine.model import Actuator
     links = ref["links"]
     acts = tuple(Actuator(gear_ratio=L["G_default"], rotor_inertia=L["Jm_default"],
                           viscous=L["B_default"], coulomb=L["Tc_default"][0],
                           coulomb_negative=-L["Tc_default"][1]) for L in links)
     s = ref["samples"]["rtb_default_with_motor_inertia_and_friction"]
-    from engine.evaluate import evaluate
+    from mbmap.engine.evaluate import evaluate
     q = np.array(s["q"])
     res = evaluate(replace(spec, actuators=acts).build(), np.arange(len(q)) * 0.1, q, s["qd"], s["qdd"])
     assert rel_err(res["effort"], s["tau"]) < REL

@@ -5,9 +5,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from engine.evaluate import evaluate
-from engine.errors import MBMAPError
-from engine.simulate import (ActiveDynamics, computed_torque_controller, pd_controller,
+from mbmap.engine.evaluate import evaluate
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.simulate import (ActiveDynamics, computed_torque_controller, pd_controller,
                              simulate, trajectory_reference)
 
 from .robots import robot
@@ -103,7 +103,7 @@ def test_bad_simulation_inputs():
 def test_controllers_batched_efforts_equal_their_per_state_efforts():
     """What simulate records at the output samples (one batch) is what the integrator saw
     (one state at a time), for both controllers, on a closed chain with a moving base."""
-    from engine.base_motion import BaseMotion
+    from mbmap.engine.base_motion import BaseMotion
     model = robot("seven_bar").build()
     k = model.n_active
     base = BaseMotion(omega=(0.0, 0.0, 0.3), accel=(0.2, 0.0, 0.0))

@@ -4,11 +4,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from engine.dynamics import inverse_dynamics
-from engine.errors import MBMAPError
-from engine.model import Payload
-from engine.sizing import SizingAccumulator, payload_capacity, sizing_figures
-from module_library import ModuleSpec, RobotSpec
+from mbmap.engine.dynamics import inverse_dynamics
+from mbmap.engine.errors import MBMAPError
+from mbmap.engine.model import Payload
+from mbmap.engine.sizing import SizingAccumulator, payload_capacity, sizing_figures
+from mbmap.module_library import ModuleSpec, RobotSpec
 
 
 def _sine_result(n=100001):
@@ -35,8 +35,8 @@ def test_sizing_figures_of_a_sine():
 
 def test_joint_forces_of_a_linkage():
     """With joint reactions, every joint's peak force — linkage pins included — is reported."""
-    from engine.evaluate import evaluate
-    from module_library import RobotSpec
+    from mbmap.engine.evaluate import evaluate
+    from mbmap.module_library import RobotSpec
     model = RobotSpec.from_sequence("7").build()
     t = np.linspace(0, 1, 201)
     q = 0.3 * np.sin(2 * np.pi * t)[:, None] * np.ones(2)
@@ -77,12 +77,12 @@ def test_payload_capacity_of_a_horizontal_arm():
 def test_trajectory_sizing_equals_the_figures_of_the_full_result():
     """The lean per-candidate path of a sweep gives the figures of the full evaluation, across
     chunk boundaries, with a moving base, a payload and actuator models."""
-    from engine.base_motion import BaseMotion
-    from engine.evaluate import evaluate
-    from engine.model import Actuator
-    from engine.measures import manipulability, tool_kinematics
-    from engine.sizing import trajectory_sizing
-    from module_library.catalog import t3_776
+    from mbmap.engine.base_motion import BaseMotion
+    from mbmap.engine.evaluate import evaluate
+    from mbmap.engine.model import Actuator
+    from mbmap.engine.measures import manipulability, tool_kinematics
+    from mbmap.engine.sizing import trajectory_sizing
+    from mbmap.module_library.catalog import t3_776
     robot = replace(t3_776(), payload=Payload(mass=2.0, com=(0.0, 0.0, 0.05)),
                     actuators=tuple(Actuator(50.0, 1e-4, 0.01, 0.2) for _ in range(6)))
     model = robot.build()

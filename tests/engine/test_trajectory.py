@@ -8,8 +8,8 @@ import re
 import numpy as np
 import pytest
 
-from engine.errors import MBMAPError, TrajectoryError
-from engine.trajectory import (Trajectory, check_limits, concatenate, from_samples, quintic,
+from mbmap.engine.errors import MBMAPError, TrajectoryError
+from mbmap.engine.trajectory import (Trajectory, check_limits, concatenate, from_samples, quintic,
                                sample_times, sinusoid, spline, trapezoidal)
 
 RATE = 1000.0                       # Hz; h = 1 ms for every finite-difference check

@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from engine.errors import ModelError, PhysicsWarning, ProjectFileError
-from engine.evaluate import evaluate
-from module_library import ModuleSpec, RobotSpec, all_types, lookup
-from module_library.module_type import ModuleType
-from module_library.presets import load_preset, save_preset
-from module_library.registry import Registry
+from mbmap.engine.errors import ModelError, PhysicsWarning, ProjectFileError
+from mbmap.engine.evaluate import evaluate
+from mbmap.module_library import ModuleSpec, RobotSpec, all_types, lookup
+from mbmap.module_library.module_type import ModuleType
+from mbmap.module_library.presets import load_preset, save_preset
+from mbmap.module_library.registry import Registry
 
 SEED_ORDER = ["constant_link", "prismatic", "base_revolute", "elbow_revolute", "knuckle",
               "wrist", "parallel_elbow", "five_bar", "seven_bar", "spherical_parallel"]
@@ -179,7 +179,7 @@ def test_preset_for_another_type(tmp_path):
 
 
 def test_t3_776_example():
-    from module_library.catalog import t3_776
+    from mbmap.module_library.catalog import t3_776
     spec = t3_776()
     assert [lookup(m.type).number for m in spec.modules] == [2, 8, 5]
     assert math.isclose(spec.build().n_active, 6)

@@ -8,11 +8,11 @@ import shutil
 
 import pytest
 
-from module_library.catalog import t3_776
-from module_library.robot import RobotSpec
-from projects import h5file, runner
-from projects.cli import main
-from projects.project import Project, TrajectorySpec
+from mbmap.module_library.catalog import t3_776
+from mbmap.module_library.robot import RobotSpec
+from mbmap.projects import h5file, runner
+from mbmap.projects.cli import main
+from mbmap.projects.project import Project, TrajectorySpec
 
 RATE = 100.0          # Hz: 201 samples for the 2 s default trajectory; keeps tests fast
 

@@ -5,9 +5,9 @@ from dataclasses import replace
 import h5py
 import numpy as np
 
-from projects import analysis_store
-from projects.cli import main
-from projects.h5file import load_project, save_project
+from mbmap.projects import analysis_store
+from mbmap.projects.cli import main
+from mbmap.projects.h5file import load_project, save_project
 
 
 def test_analyses_are_stored_kept_and_go_stale(tmp_path, capsys):
@@ -33,8 +33,8 @@ def test_analyses_are_stored_kept_and_go_stale(tmp_path, capsys):
 
 
 def test_payload_capacity_matches_the_engine(tmp_path):
-    from engine.model import Payload
-    from engine.sizing import payload_capacity
+    from mbmap.engine.model import Payload
+    from mbmap.engine.sizing import payload_capacity
     path = tmp_path / "arm.h5"
     assert main(["new", str(path), "--modules", "2 3 3 5", "-q"]) == 0
     limits = [150.0, 250.0, 120.0, 15.0, 15.0, 8.0]

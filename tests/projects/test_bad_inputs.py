@@ -12,9 +12,9 @@ import shutil
 import h5py
 import pytest
 
-from module_library.robot import ModuleSpec, RobotSpec
-from projects import h5file, robot_json
-from projects.project import TrajectorySpec
+from mbmap.module_library.robot import ModuleSpec, RobotSpec
+from mbmap.projects import h5file, robot_json
+from mbmap.projects.project import TrajectorySpec
 
 from .conftest import file_hashes, small_project
 
@@ -241,14 +241,14 @@ def unknown_example(d, t, mp):
 @case("p.h5", "trajectory 'far'", "joint '2_seven_bar/A'", "exceeds the upper limit", "at t = ")
 def trajectory_beyond_limits(d, t, mp):
     far = TrajectorySpec("quintic", {"q0": [0] * 6, "q1": [0, 2.0, 0, 0, 0, 0], "duration": 1}, rate=50)
-    from module_library.catalog import t3_776
+    from mbmap.module_library.catalog import t3_776
     return ["run", _save(d, t3_776(), extra={"far": far})]
 
 
 @case("p.h5", "trajectory 'pair'", "moves 2 joint(s) but the robot has 6")
 def trajectory_wrong_joint_count(d, t, mp):
     pair = TrajectorySpec("quintic", {"q0": [0, 0], "q1": [0.1, 0.1], "duration": 1}, rate=50)
-    from module_library.catalog import t3_776
+    from mbmap.module_library.catalog import t3_776
     return ["run", _save(d, t3_776(), extra={"pair": pair})]
 
 
@@ -298,7 +298,7 @@ def target_parent_is_a_file(d, t, mp):
 
 @case("p.h5", "permission denied")
 def target_not_writable(d, t, mp):
-    import projects.atomic as atomic
+    import mbmap.projects.atomic as atomic
     real_open = os.open
 
     def deny(path, flags, *a, **k):          # the test runs as root: simulate the refusal

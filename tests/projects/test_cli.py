@@ -1,5 +1,4 @@
 """The `mbmap` command line end to end, through projects.cli.main and through a subprocess."""
-import os
 import subprocess
 import sys
 import types
@@ -7,10 +6,8 @@ import types
 import h5py
 import numpy as np
 
-import engine
-import projects
-from projects import h5file, robot_json
-from projects.progress import ProgressBar
+from mbmap.projects import h5file, robot_json
+from mbmap.projects.progress import ProgressBar
 
 
 def test_new_run_info_export_import(cli, tmp_path):
@@ -75,18 +72,18 @@ def test_help_exits_zero(cli):
 
 
 def test_gui_missing_app(cli, monkeypatch, t3_file):
-    monkeypatch.setitem(sys.modules, "app.main", None)       # import app.main -> ImportError
+    monkeypatch.setitem(sys.modules, "mbmap.app.main", None)       # import mbmap.app.main -> ImportError
     code, _, err = cli("gui", t3_file)
     assert code == 3 and "desktop app is not available" in err
 
 
 def test_gui_calls_run_gui(cli, monkeypatch, t3_file, tmp_path):
     calls = []
-    fake = types.ModuleType("app.main")
+    fake = types.ModuleType("mbmap.app.main")
     fake.run_gui = lambda path, screenshot=None, dock=None: calls.append((path, screenshot, dock)) or 0
-    monkeypatch.setitem(sys.modules, "app.main", fake)
-    monkeypatch.setitem(sys.modules, "app", types.ModuleType("app"))
-    sys.modules["app"].main = fake
+    monkeypatch.setitem(sys.modules, "mbmap.app.main", fake)
+    monkeypatch.setitem(sys.modules, "mbmap.app", types.ModuleType("mbmap.app"))
+    sys.modules["mbmap.app"].main = fake
     code, _, err = cli("gui", t3_file, "--screenshot", tmp_path / "s.png", "--dock", "sweeps")
     assert code == 0 and calls == [(str(t3_file), str(tmp_path / "s.png"), "sweeps")]
 
@@ -114,16 +111,10 @@ def test_progress_bar_on_a_terminal_only():
     assert "[" + "#" * 30 + "]" in on.text
 
 
-def _env():
-    """The subprocess imports the same engine and projects as this test process."""
-    roots = {os.path.dirname(os.path.dirname(m.__file__)) for m in (engine, projects)}
-    return {**os.environ, "PYTHONPATH": os.pathsep.join(sorted(roots))}
-
-
 def test_subprocess_end_to_end(tmp_path):
     p = tmp_path / "sub.h5"
-    run = lambda *a: subprocess.run([sys.executable, "-m", "projects.cli", *map(str, a)],  # noqa: E731
-                                    capture_output=True, text=True, env=_env(), timeout=120)
+    run = lambda *a: subprocess.run([sys.executable, "-m", "mbmap", *map(str, a)],  # noqa: E731
+                                    capture_output=True, text=True, timeout=120)
     r = run("new", p, "--example", "five_bar_arm", "--run")
     assert r.returncode == 0, r.stderr
     r = run("info", p)

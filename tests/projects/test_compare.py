@@ -4,11 +4,11 @@ import csv
 import numpy as np
 import pytest
 
-from engine.errors import MBMAPError
-from module_library import RobotSpec
-from projects import compare
-from projects.cli import main
-from projects.trajectory_spec import default_trajectory_spec
+from mbmap.engine.errors import MBMAPError
+from mbmap.module_library import RobotSpec
+from mbmap.projects import compare
+from mbmap.projects.cli import main
+from mbmap.projects.trajectory_spec import default_trajectory_spec
 
 
 def test_same_tool_task_on_two_structures():
@@ -19,7 +19,7 @@ def test_same_tool_task_on_two_structures():
     assert rows[0]["peak_pin_force"] == 0 and rows[1]["peak_pin_force"] > 0
     assert all(r["peak_effort"] == max(r["per_actuator_peak_effort"]) for r in rows)
     # both robots really visit the task's tool points: check at the waypoints
-    from engine.measures import tool_kinematics
+    from mbmap.engine.measures import tool_kinematics
     for spec in (a, b):
         model = spec.build()
         traj = compare.follow_tool_task(model, task, "x")

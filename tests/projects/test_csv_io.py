@@ -4,9 +4,9 @@ import csv
 import numpy as np
 import pytest
 
-from engine.errors import ProjectFileError
-from projects import csv_io, h5file
-from projects.export import export_csv, export_hdf5
+from mbmap.engine.errors import ProjectFileError
+from mbmap.projects import csv_io, h5file
+from mbmap.projects.export import export_csv, export_hdf5
 
 NAMES = ["j1", "j2"]
 

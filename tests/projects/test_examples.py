@@ -5,8 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from module_library.catalog import EXAMPLES
-from projects import h5file
+from mbmap.module_library.catalog import EXAMPLES
+from mbmap.projects import h5file
 
 EXAMPLES_DIR = Path(__file__).resolve().parents[2] / "resources" / "examples"
 

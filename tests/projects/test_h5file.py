@@ -9,13 +9,13 @@ import h5py
 import numpy as np
 import pytest
 
-from engine.errors import ProjectFileError
-from engine.evaluate import RESULT_FIELDS, evaluate, result_shapes
-from module_library.catalog import t3_776
-from module_library.robot import RobotSpec
-from projects import h5file
-from projects.atomic import TMP_MARK
-from projects.project import TrajectorySpec, fingerprint
+from mbmap.engine.errors import ProjectFileError
+from mbmap.engine.evaluate import RESULT_FIELDS, evaluate, result_shapes
+from mbmap.module_library.catalog import t3_776
+from mbmap.module_library.robot import RobotSpec
+from mbmap.projects import h5file
+from mbmap.projects.atomic import TMP_MARK
+from mbmap.projects.project import TrajectorySpec, fingerprint
 
 from .conftest import file_hashes, small_project
 
@@ -72,7 +72,7 @@ def test_prismatic_units(tmp_path):
     p = small_project(RobotSpec.from_sequence("1 2"))
     path = tmp_path / "p.h5"
     h5file.save_project(p, path)
-    from projects.runner import run_project
+    from mbmap.projects.runner import run_project
     run_project(path)
     with h5py.File(path) as f:
         g = f["results/default"]
@@ -161,7 +161,7 @@ def test_crash_before_rename_leaves_previous_file(t3_file, monkeypatch):
     """os.replace never happens (process killed just before): the target is untouched; a
     temporary beside it is the only trace, and it is not a project anyone opens."""
     before = file_hashes(t3_file.parent)
-    import projects.atomic as atomic
+    import mbmap.projects.atomic as atomic
 
     def die(tmp, path):
         raise SystemExit("killed")

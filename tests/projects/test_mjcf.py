@@ -7,14 +7,14 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
-from engine.actuator_space import mass_matrix, tree_mass_matrix  # noqa: E402
-from engine.dynamics import evaluate_chunk, inverse_dynamics  # noqa: E402
-from engine.evaluate import evaluate  # noqa: E402
-from module_library import RobotSpec  # noqa: E402
-from module_library.catalog import t3_776  # noqa: E402
-from projects.cli import main  # noqa: E402
-from projects.mjcf import to_mjcf  # noqa: E402
-from projects.urdf import link_name  # noqa: E402
+from mbmap.engine.actuator_space import mass_matrix, tree_mass_matrix  # noqa: E402
+from mbmap.engine.dynamics import evaluate_chunk, inverse_dynamics  # noqa: E402
+from mbmap.engine.evaluate import evaluate  # noqa: E402
+from mbmap.module_library import RobotSpec  # noqa: E402
+from mbmap.module_library.catalog import t3_776  # noqa: E402
+from mbmap.projects.cli import main  # noqa: E402
+from mbmap.projects.mjcf import to_mjcf  # noqa: E402
+from mbmap.projects.urdf import link_name  # noqa: E402
 
 
 def load(model, name="robot"):

@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from engine.base_motion import BaseMotion
-from engine.errors import ProjectFileError
-from engine.model import Actuator, Payload, Placement
-from module_library.catalog import EXAMPLES
-from module_library.registry import lookup
-from module_library.robot import ModuleSpec, RobotSpec
-from projects import robot_json
+from mbmap.engine.base_motion import BaseMotion
+from mbmap.engine.errors import ProjectFileError
+from mbmap.engine.model import Actuator, Payload, Placement
+from mbmap.module_library.catalog import EXAMPLES
+from mbmap.module_library.registry import lookup
+from mbmap.module_library.robot import ModuleSpec, RobotSpec
+from mbmap.projects import robot_json
 
 
 def everything() -> RobotSpec:

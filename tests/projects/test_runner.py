@@ -7,13 +7,13 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from engine.dynamics import DEFAULT_CHUNK
-from engine.errors import AssemblyError, ProjectFileError, TrajectoryError
-from engine.evaluate import evaluate, result_shapes
-from module_library.catalog import t3_776
-from module_library.robot import ModuleSpec, RobotSpec
-from projects import h5file, h5results, runner
-from projects.project import TrajectorySpec
+from mbmap.engine.dynamics import DEFAULT_CHUNK
+from mbmap.engine.errors import AssemblyError, ProjectFileError, TrajectoryError
+from mbmap.engine.evaluate import evaluate, result_shapes
+from mbmap.module_library.catalog import t3_776
+from mbmap.module_library.robot import ModuleSpec, RobotSpec
+from mbmap.projects import h5file, h5results, runner
+from mbmap.projects.project import TrajectorySpec
 
 from .conftest import file_hashes, small_project
 

@@ -3,9 +3,9 @@ results are computed back from the simulated motion by inverse dynamics), and a 
 follows its trajectory."""
 import numpy as np
 
-from engine.dynamics import inverse_dynamics
-from projects.cli import main
-from projects.h5file import load_project, read_result
+from mbmap.engine.dynamics import inverse_dynamics
+from mbmap.projects.cli import main
+from mbmap.projects.h5file import load_project, read_result
 
 
 def test_free_motion_round_trip(tmp_path, capsys):

@@ -3,10 +3,10 @@
 import h5py
 import numpy as np
 
-from engine.sizing import sizing_figures
-from projects import h5sizing
-from projects.cli import main
-from projects.h5file import read_result
+from mbmap.engine.sizing import sizing_figures
+from mbmap.projects import h5sizing
+from mbmap.projects.cli import main
+from mbmap.projects.h5file import read_result
 
 
 def test_stored_figures_match_the_result(tmp_path, capsys):

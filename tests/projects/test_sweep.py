@@ -15,15 +15,15 @@ import h5py
 import numpy as np
 import pytest
 
-from engine.errors import AssemblyError, ProjectFileError
-from engine.evaluate import evaluate
-from engine.measures import reach
-from engine.sizing import sizing_figures
-from projects import h5file
-from projects.sweep_journal import Journal, journal_path
-from projects.sweep_run import define_sweep, run_sweep
-from projects.sweep_spec import SweepError, parse
-from projects.sweep_store import pareto_front, read_sweep
+from mbmap.engine.errors import AssemblyError, ProjectFileError
+from mbmap.engine.evaluate import evaluate
+from mbmap.engine.measures import reach
+from mbmap.engine.sizing import sizing_figures
+from mbmap.projects import h5file
+from mbmap.projects.sweep_journal import Journal, journal_path
+from mbmap.projects.sweep_run import define_sweep, run_sweep
+from mbmap.projects.sweep_spec import SweepError, parse
+from mbmap.projects.sweep_store import pareto_front, read_sweep
 
 from .conftest import file_hashes
 
@@ -283,7 +283,7 @@ def test_resume_after_the_process_is_killed(t3_fresh, serial_table, tmp_path):
     definition = tmp_path / "sw.json"
     definition.write_text(json.dumps(forearm(batch_size=1)))
     journal = journal_path(t3_fresh, "forearm")
-    proc = subprocess.Popen([sys.executable, "-m", "projects", "sweep", str(t3_fresh), "--define",
+    proc = subprocess.Popen([sys.executable, "-m", "mbmap", "sweep", str(t3_fresh), "--define",
                              str(definition), "--restart", "--serial", "-q"],
                             cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))))
     deadline = time.time() + 60

@@ -5,14 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from engine import trajectory as tr
-from engine.errors import TrajectoryError
-from engine.evaluate import evaluate
-from module_library.catalog import EXAMPLES
-from module_library.registry import all_types
-from module_library.robot import ModuleSpec, RobotSpec
-from projects.project import TrajectorySpec, default_trajectory_spec
-from projects.trajectory_spec import default_ranges
+from mbmap.engine import trajectory as tr
+from mbmap.engine.errors import TrajectoryError
+from mbmap.engine.evaluate import evaluate
+from mbmap.module_library.catalog import EXAMPLES
+from mbmap.module_library.registry import all_types
+from mbmap.module_library.robot import ModuleSpec, RobotSpec
+from mbmap.projects.project import TrajectorySpec, default_trajectory_spec
+from mbmap.projects.trajectory_spec import default_ranges
 
 
 @pytest.fixture(scope="module")

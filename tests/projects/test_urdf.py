@@ -9,12 +9,12 @@ import pytest
 
 pin = pytest.importorskip("pinocchio")
 
-from engine.dynamics import evaluate_chunk, inverse_dynamics  # noqa: E402
-from engine.evaluate import evaluate  # noqa: E402
-from engine.actuator_space import mass_matrix, tree_mass_matrix  # noqa: E402
-from module_library.catalog import puma560_from_dh, scara, t3_776  # noqa: E402
-from projects.cli import main  # noqa: E402
-from projects.urdf import export_urdf, link_name  # noqa: E402
+from mbmap.engine.dynamics import evaluate_chunk, inverse_dynamics  # noqa: E402
+from mbmap.engine.evaluate import evaluate  # noqa: E402
+from mbmap.engine.actuator_space import mass_matrix, tree_mass_matrix  # noqa: E402
+from mbmap.module_library.catalog import puma560_from_dh, scara, t3_776  # noqa: E402
+from mbmap.projects.cli import main  # noqa: E402
+from mbmap.projects.urdf import export_urdf, link_name  # noqa: E402
 from tests.engine.test_against_pinocchio import random_serial_robot  # noqa: E402
 
 

@@ -4,13 +4,13 @@ a message naming the joint or link."""
 import numpy as np
 import pytest
 
-from engine.dynamics import inverse_dynamics
-from engine.errors import ProjectFileError
-from engine.measures import tool_kinematics
-from module_library.catalog import puma560_from_dh, scara
-from projects.cli import main
-from projects.urdf import export_urdf
-from projects.urdf_import import robot_from_urdf
+from mbmap.engine.dynamics import inverse_dynamics
+from mbmap.engine.errors import ProjectFileError
+from mbmap.engine.measures import tool_kinematics
+from mbmap.module_library.catalog import puma560_from_dh, scara
+from mbmap.projects.cli import main
+from mbmap.projects.urdf import export_urdf
+from mbmap.projects.urdf_import import robot_from_urdf
 
 
 @pytest.mark.parametrize("make", [puma560_from_dh, scara], ids=["puma560", "scara"])
