@@ -59,7 +59,15 @@ def base_frame_motion(model: Model, base: BaseMotion | None, n: int, *, velociti
 def actuator_efforts(model: Model, tau_rigid, qd, qdd):
     """(joint-side, motor-side) efforts (N, n_active) from rigid-body efforts and the actuators
     (engine.model.Actuator gives the model)."""
-    acts = model.actuators
+    return drive_efforts(model.actuators, tau_rigid, qd, qdd)
+
+
+def drive_efforts(actuators, tau_rigid, qd, qdd):
+    """(joint-side, motor-side) efforts (N, k) of k actuators (engine.model.Actuator), column c
+    driven by actuators[c] with rigid-body effort tau_rigid[:, c] and joint motion qd, qdd
+    (N, k): the actuator model of `actuator_efforts`, for any set of columns (e.g. candidate
+    drives of one joint side by side)."""
+    acts = tuple(actuators)
     G = np.array([a.gear_ratio for a in acts])
     Jm = np.array([a.rotor_inertia for a in acts])
     B = np.array([a.viscous for a in acts])

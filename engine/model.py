@@ -153,6 +153,17 @@ def _frame_on_body(module_bodies, frame: Frame, input_body, input_pos, input_rot
     return input_body, input_pos + input_rot @ frame.position, input_rot @ frame.rotation
 
 
+def needs_motion(parent, mass, inertia, tool_body: int) -> np.ndarray:
+    """(nb,) bool: the bodies whose motion matters for efforts — those with mass or inertia,
+    the tool body, and every body carrying one of them."""
+    needs = (np.asarray(mass) > 0) | np.any(np.asarray(inertia) != 0, axis=(1, 2))
+    needs[tool_body] = True
+    for b in range(len(parent) - 1, -1, -1):  # a body whose descendants need motion needs it too
+        if needs[b] and parent[b] >= 0:
+            needs[parent[b]] = True
+    return needs
+
+
 def assemble(structures, connections=None, *, base: Placement = Placement(),
              tool: Placement = Placement(), payload: Payload | None = None,
              gravity=(0.0, 0.0, -9.81), actuators=None) -> Model:
@@ -225,12 +236,7 @@ def assemble(structures, connections=None, *, base: Placement = Placement(),
     parent = np.array([r[1] for r in rows], dtype=int)
     mass = np.array([r[5].mass for r in rows])
     inertia = np.array([r[5].inertia for r in rows])
-    massive = (mass > 0) | np.any(inertia != 0, axis=(1, 2))
-    needs = massive.copy()
-    needs[tool_body] = True
-    for b in range(nb - 1, -1, -1):  # a body whose descendants need motion needs it too
-        if needs[b] and parent[b] >= 0:
-            needs[parent[b]] = True
+    needs = needs_motion(parent, mass, inertia, tool_body)
 
     modules = []
     for st, glob, roots, ib, ip, ir in infos_partial:

@@ -1,5 +1,5 @@
 """The `mbmap` command line: new, run, info, export, import-csv, compare, simulate, analyze,
-sweep, gui.
+size, sweep, gui.
 
 Exit codes: 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable file, bad
 arguments), with one line on stderr naming what is wrong and where; 1 internal failure (a bug:
@@ -19,6 +19,8 @@ import warnings
 import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
+
+from . import cli_size
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -118,6 +120,8 @@ def _parser() -> argparse.ArgumentParser:
                    "the trajectory's poses")
     s.add_argument("--trajectory", "-t", default="default", metavar="NAME")
     s.set_defaults(func=_cmd_analyze)
+
+    cli_size.add_parser(sub)            # mbmap size: actuator selection (projects.cli_size)
 
     s = sub.add_parser("sweep", help="evaluate a design sweep's candidates on Dask (or serially) "
                        "into the project; run again to resume")

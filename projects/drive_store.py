@@ -1,0 +1,172 @@
+"""The actuator selection of a project: run from catalogue files, stored in the project file as
+analysis group `/analysis/drive_selection`, read back with whether it is stale.
+
+    /analysis/drive_selection     attrs: fingerprint (the robot's), objective, passes,
+                                  joints, motors, gearboxes (the chosen drives' names per active
+                                  joint), motors_file, gearboxes_file and their sha256,
+                                  combo_motors, combo_gearboxes (every combination), trajectories,
+                                  mbmap_version, created
+        ratio, inertia, mass, price  (n_active,) the chosen drives (price NaN when unknown)
+        candidate_worst (n_active, K) worst utilisation of every combination on every joint
+        candidate_rank  (n_active, K) the combinations' indices in ranked order
+        trajectories/<name>        attrs: fingerprint (of robot + trajectory, as results)
+            time (N,); motor_torque, motor_speed, current, loss_power, joint_effort (N, n_active);
+            loss_energy, electrical_energy (n_active,); <check>_demand, _rating,
+            _utilisation, _time (n_active,) for every engine.drives.CHECKS key
+
+Every dataset is float64 with a Fletcher-32 checksum (projects.h5results.COMPRESSION), so damaged
+bytes are found on reading. A failed selection (a joint nothing fits) stores nothing.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import os
+
+import h5py
+import numpy as np
+
+from mbmap.engine.drive_selection import Motion, check_drives, select_drives
+from mbmap.engine.drives import CHECKS
+from mbmap.engine.errors import MBMAPError, ProjectFileError
+
+from .analysis_store import robot_fingerprint
+from .drive_catalog import read_catalog
+from .h5file import load_project, open_file, rewrite
+from .h5results import COMPRESSION
+from .version import MBMAP_VERSION
+
+GROUP = "drive_selection"
+SERIES = {"motor_torque": ("N m", "motor torque at every sample"),
+          "motor_speed": ("rad/s", "motor speed at every sample"),
+          "current": ("A", "motor current (torque / torque constant)"),
+          "loss_power": ("W", "winding loss i²R"),
+          "joint_effort": ("N m", "joint-side effort with the drive's reflected inertia")}
+TOTALS = {"loss_energy": ("J", "∫ i²R dt"),
+          "electrical_energy": ("J", "∫ max(motor power + i²R, 0) dt (no regeneration)")}
+
+
+def project_motions(project, names=None):
+    """(model, [engine Motion]) of the project's robot and its trajectories `names` (default
+    all), generated from their specs."""
+    model = project.robot.build()
+    base = None if project.robot.base_motion.is_still else project.robot.base_motion
+    names = list(project.trajectories) if names is None else list(names)
+    motions = []
+    for name in names:
+        if name not in project.trajectories:
+            raise MBMAPError(project.missing_message(name))
+        tr = project.trajectories[name].generate(model, name)
+        motions.append(Motion(name, tr.t, tr.q, tr.qd, tr.qdd, base))
+    return model, motions
+
+
+def _sha256(path) -> str:
+    with open(os.fspath(path), "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
+
+
+def size_project(path, motors_path, gearboxes_path, objective="mass", *, store=True):
+    """Select every joint's drive for the project `path` from the catalogue files on all its
+    trajectories; store the choice (if every joint has a fitting drive and `store`). Returns
+    (selection, checks) (engine.drive_selection.Selection, check_drives dict)."""
+    motors = read_catalog(motors_path, "motors")
+    gearboxes = read_catalog(gearboxes_path, "gearboxes")
+    project = load_project(path)
+    model, motions = project_motions(project)
+    selection = select_drives(model, motions, motors, gearboxes, objective)
+    checks = check_drives(model, selection.drives, motions)
+    if store and selection.feasible:
+        sources = {"motors_file": os.path.abspath(motors_path), "motors_sha256": _sha256(motors_path),
+                   "gearboxes_file": os.path.abspath(gearboxes_path),
+                   "gearboxes_sha256": _sha256(gearboxes_path)}
+        store_selection(path, project, selection, checks, sources)
+    return selection, checks
+
+
+def _dataset(group, name, value, unit, text):
+    d = group.create_dataset(name, data=np.asarray(value, dtype=np.float64), **COMPRESSION)
+    d.attrs.update({"unit": unit, "description": text})
+
+
+def store_selection(path, project, selection, checks, sources: dict) -> None:
+    """Write the selection and its checks as /analysis/drive_selection of `path` (atomic)."""
+    drives = selection.drives
+    names = sorted((c.drive for c in selection.candidates[0]), key=lambda d: d.name)
+    order = {d.name: i for i, d in enumerate(names)}
+    with rewrite(project, path, keep=list(project.results), source=path) as f:
+        a = f.require_group("analysis")
+        if GROUP in a:
+            del a[GROUP]
+        g = a.create_group(GROUP)
+        g.attrs.update({
+            "fingerprint": robot_fingerprint(project.robot), "objective": selection.objective,
+            "passes": selection.passes, "joints": list(selection.model.active_names),
+            "motors": [d.motor.name for d in drives], "gearboxes": [d.gearbox.name for d in drives],
+            "combo_motors": [d.motor.name for d in names],
+            "combo_gearboxes": [d.gearbox.name for d in names],
+            "trajectories": list(checks), "mbmap_version": MBMAP_VERSION,
+            "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            **sources})
+        _dataset(g, "ratio", [d.gearbox.ratio for d in drives], "", "gear ratio")
+        _dataset(g, "inertia", [d.inertia for d in drives], "kg m^2", "motor-side inertia")
+        _dataset(g, "mass", [d.mass for d in drives], "kg", "drive mass (motor + gearbox)")
+        _dataset(g, "price", [np.nan if d.price is None else d.price for d in drives], "",
+                 "drive price (NaN: unknown)")
+        worst = np.array([[c.worst for c in sorted(cands, key=lambda c: order[c.drive.name])]
+                          for cands in selection.candidates])
+        rank = np.array([[order[c.drive.name] for c in cands] for cands in selection.candidates])
+        _dataset(g, "candidate_worst", worst, "", "worst utilisation of every combination")
+        _dataset(g, "candidate_rank", rank, "", "combination indices, best first")
+        for name, res in checks.items():
+            t = g.create_group(f"trajectories/{name}")
+            t.attrs["fingerprint"] = project.fingerprint(name)
+            _dataset(t, "time", res["time"], "s", "sample times")
+            for key, (unit, text) in {**SERIES, **TOTALS}.items():
+                _dataset(t, key, res[key], unit, text)
+            for key, (what, unit) in CHECKS.items():
+                for part in ("demand", "rating", "utilisation", "time"):
+                    u = "s" if part == "time" else "" if part == "utilisation" else unit
+                    _dataset(t, f"{key}_{part}", res["checks"][key][part], u, f"{what}: {part}")
+
+
+def _text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def read_selection(path) -> dict | None:
+    """The stored selection of `path`, or None: attrs (texts and lists), the datasets, per
+    trajectory its arrays, and `stale`: the reasons it no longer describes the project (a
+    changed robot, a changed, removed or added trajectory); empty when current."""
+    project = load_project(path)
+    with open_file(path) as f:
+        if "analysis" not in f or GROUP not in f["analysis"]:
+            return None
+        g = f["analysis"][GROUP]
+        where = f"{os.fspath(path)}:/analysis/{GROUP}"
+        attrs = {k: ([_text(x) for x in v] if isinstance(v, np.ndarray) and v.dtype.kind in "OSU"
+                     else _text(v) if isinstance(v, (bytes, str)) else v)
+                 for k, v in g.attrs.items()}
+        out = {"attrs": attrs, "trajectories": {}}
+        try:
+            for key, d in g.items():
+                if isinstance(d, h5py.Dataset):
+                    out[key] = d[()]
+            for name, t in g.get("trajectories", {}).items():
+                out["trajectories"][name] = {"fingerprint": _text(t.attrs["fingerprint"]),
+                                             **{k: d[()] for k, d in t.items()}}
+        except (OSError, KeyError) as exc:
+            raise ProjectFileError(f"{where}: cannot read the stored selection, the file is "
+                                   f"damaged ({str(exc).split('(')[0].strip()})") from None
+    stale = []
+    if attrs.get("fingerprint") != robot_fingerprint(project.robot):
+        stale.append("the robot changed")
+    for name, t in out["trajectories"].items():
+        if name not in project.trajectories:
+            stale.append(f"trajectory '{name}' was removed")
+        elif t["fingerprint"] != project.fingerprint(name):
+            stale.append(f"trajectory '{name}' changed")
+    stale += [f"trajectory '{n}' is not checked" for n in project.trajectories
+              if n not in out["trajectories"]]
+    out["stale"] = stale
+    return out
