@@ -180,12 +180,13 @@ def _read_json(path, kind, text):
     if not isinstance(units, dict):
         raise CatalogError(f"{path}: 'units' must be an object (column -> unit)")
     entries = doc[kind]
-    present = ["name"] + sorted({k for e in entries if isinstance(e, dict) for k in e} - {"name"})
-    header = _parse_header(path, kind, [_header_text(c, str(units.get(c, ""))) for c in present])
-    items, names = [], set()
     for row, entry in enumerate(entries, start=1):
         if not isinstance(entry, dict):
             raise CatalogError(f"{path}: row {row}: expected an object, got {type(entry).__name__}")
+    present = ["name"] + sorted({k for e in entries for k in e} - {"name"})
+    header = _parse_header(path, kind, [_header_text(c, str(units.get(c, ""))) for c in present])
+    items, names = [], set()
+    for row, entry in enumerate(entries, start=1):
         items.append(_item(path, kind, header, row, entry, names))
     return items
 

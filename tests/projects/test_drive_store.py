@@ -1,0 +1,83 @@
+"""`mbmap size`: the choice printed and stored (checksummed, with the drives' identity), kept
+by runs, stale when the robot or a trajectory changes; a catalogue where nothing fits a joint
+says which joint and rating, and stores nothing."""
+from dataclasses import replace
+
+import h5py
+import pytest
+import numpy as np
+
+from mbmap.projects import drive_store
+from mbmap.projects.drive_catalog import EXAMPLE_GEARBOXES, EXAMPLE_MOTORS, read_catalog
+from mbmap.projects.h5file import load_project, save_project
+from mbmap.projects.project import TrajectorySpec
+
+from .conftest import file_hashes
+
+
+def test_size_prints_stores_and_goes_stale(t3_file, cli):
+    code, out, err = cli("size", t3_file, "--motors", EXAMPLE_MOTORS, "--gearboxes",
+                         EXAMPLE_GEARBOXES, "--candidates", "2")
+    assert code == 0, err
+    assert "fixed point after 2 passes" in out and "2_seven_bar/A" in out and "margin" in out
+    assert "stored as analysis 'drive_selection'" in out
+    stored = drive_store.read_selection(t3_file)
+    assert stored["stale"] == []
+    attrs = stored["attrs"]
+    assert len(attrs["motors"]) == len(attrs["gearboxes"]) == 6 and attrs["objective"] == "mass"
+    assert attrs["passes"] == 2
+    ratios = {g.name: g.ratio for g in read_catalog(EXAMPLE_GEARBOXES, "gearboxes")}
+    assert list(stored["ratio"]) == [ratios[name] for name in attrs["gearboxes"]]
+    project = load_project(t3_file)
+    traj = project.trajectories["default"].generate(project.robot.build())
+    series = stored["trajectories"]["default"]
+    assert series["motor_speed"] == pytest.approx(traj.qd * stored["ratio"], rel=1e-14)
+    assert series["motor_torque"].shape == (traj.n_samples, 6)
+    with h5py.File(t3_file, "r") as f:
+        g = f["analysis/drive_selection"]
+        datasets = []
+        g.visititems(lambda name, obj: datasets.append(obj) if isinstance(obj, h5py.Dataset) else None)
+        assert datasets and all(d.fletcher32 for d in datasets)
+    assert cli("run", t3_file, "-q")[0] == 0                   # a run keeps the selection
+    assert drive_store.read_selection(t3_file)["stale"] == []
+
+    spec = project.trajectories["default"]
+    changed = replace(project, trajectories={**project.trajectories,
+                                             "default": TrajectorySpec(spec.kind, spec.params, rate=50.0)})
+    save_project(changed, str(t3_file))
+    assert drive_store.read_selection(t3_file)["stale"] == ["trajectory 'default' changed"]
+    moved = replace(changed, robot=changed.robot.with_param(1, "l1", 0.5))
+    save_project(moved, str(t3_file))
+    assert "the robot changed" in drive_store.read_selection(t3_file)["stale"]
+
+
+def test_nothing_fits_names_joint_and_rating_and_stores_nothing(t3_file, tmp_path, cli):
+    motors = tmp_path / "tiny.csv"
+    motors.write_text("name, rated_torque [N m], peak_torque [N m], no_load_speed [rpm], "
+                      "max_speed [rpm], rotor_inertia [kg cm^2], torque_constant [N m/A], "
+                      "resistance [ohm], mass [kg]\nTiny, 0.01, 0.03, 8000, 8000, 0.005, 0.012, 1.2, 0.05\n")
+    before = file_hashes(tmp_path)
+    code, out, err = cli("size", t3_file, "--motors", motors, "--gearboxes", EXAMPLE_GEARBOXES)
+    assert code == 2
+    assert "no motor + gearbox of the catalogues fits joint 1 (1_base_revolute/turn)" in err
+    assert "nothing stored" in err and "NO DRIVE FITS joint 2 (2_seven_bar/A)" in out
+    line = out.split("NO DRIVE FITS joint 1")[1].splitlines()[1]
+    assert ">" in line and "%" in line and "on 'default'" in line
+    assert file_hashes(tmp_path) == before
+    assert drive_store.read_selection(t3_file) is None
+
+
+def test_objectives_change_the_choice(t3_file, cli):
+    picks = {}
+    for objective in ("mass", "price", "margin"):
+        code, _, err = cli("size", t3_file, "--motors", EXAMPLE_MOTORS, "--gearboxes",
+                           EXAMPLE_GEARBOXES, "--objective", objective)
+        assert code == 0, err
+        stored = drive_store.read_selection(t3_file)
+        picks[objective] = list(zip(stored["attrs"]["motors"], stored["attrs"]["gearboxes"]))
+        assert stored["attrs"]["objective"] == objective
+        if objective == "mass":
+            mass = stored["mass"].sum()
+    assert picks["margin"] != picks["mass"]
+    assert drive_store.read_selection(t3_file)["mass"].sum() >= mass
+    assert np.all(drive_store.read_selection(t3_file)["candidate_worst"] >= 0)
