@@ -17,6 +17,7 @@ from .file_actions import FileActions
 from .status import StatusBar
 from .widgets.actuator_form import ActuatorForm
 from .widgets.analysis_panel import AnalysisPanel
+from .widgets.drive_panel import DrivePanel
 from .widgets.assembly import BOUNDARY, MODULE, AssemblyPanel
 from .widgets.connection_form import ConnectionForm
 from .widgets.palette import ModulePalette
@@ -30,7 +31,7 @@ from .widgets.trajectory_editor import TrajectoryEditor, adapt_trajectory
 from .widgets.trajectory_list import Row, TrajectoryList
 from .widgets.view3d import RobotView
 
-LAYOUT_VERSION = 2      # bumped when docks are added: an older saved layout is not restored
+LAYOUT_VERSION = 3      # bumped when docks are added: an older saved layout is not restored
 
 
 class MainWindow(QMainWindow):
@@ -121,7 +122,9 @@ class MainWindow(QMainWindow):
         self.splitDockWidget(d["summary"], d["trajectories"], Qt.Orientation.Horizontal)
         d["analysis"] = self._dock("Design analysis", self.analysis_panel, "analysis", R)
         d["sweeps"] = self._dock("Sweeps", self.sweep_panel, "sweeps", R)
-        for k in ("analysis", "sweeps"):     # shown once tabified (showEvent): stacked, they
+        self.drive_panel = DrivePanel(self.doc)
+        d["drives"] = self._dock("Actuator selection", self.drive_panel, "drives", R)
+        for k in ("analysis", "sweeps", "drives"):     # shown once tabified (showEvent): stacked, they
             d[k].hide()                      # would make the window taller than the screen
 
     def _default_sizes(self):
@@ -244,7 +247,8 @@ class MainWindow(QMainWindow):
             # show leaves a stray QTabBar painted over the 3D view (Qt 6.12).
             self.tabifyDockWidget(self.docks["plots"], self.docks["analysis"])
             self.tabifyDockWidget(self.docks["analysis"], self.docks["sweeps"])
-            for k in ("analysis", "sweeps"):
+            self.tabifyDockWidget(self.docks["sweeps"], self.docks["drives"])
+            for k in ("analysis", "sweeps", "drives"):
                 self.docks[k].show()
             self.docks["plots"].raise_()
             self._default_sizes()

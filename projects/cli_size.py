@@ -36,7 +36,8 @@ def failure_text(v: dict) -> str:
             f"(+{100 * v['over']:.3g} %) on '{v['trajectory']}' {_time(v['time'])}")
 
 
-def _worst_check(candidate) -> str:
+def worst_check(candidate) -> str:
+    """What limits a candidate most (the check with the largest utilisation)."""
     key = max(candidate.utilisation, key=lambda k: candidate.utilisation[k][0])
     return CHECKS[key][0]
 
@@ -50,7 +51,7 @@ def report(selection, checks) -> str:
     for j, (drive, ranked) in enumerate(zip(selection.drives, selection.candidates)):
         best = ranked[0]
         lines.append(f"{names[j]:<22} {drive.name:<22} {drive.mass:>8.3g} "
-                     f"{100 * best.margin:>7.3g}%  {_worst_check(best)}")
+                     f"{100 * best.margin:>7.3g}%  {worst_check(best)}")
     total = sum(d.mass for d in selection.drives)
     prices = [d.price for d in selection.drives]
     lines.append(f"drives' mass {total:.4g} kg" + ("" if None in prices else

@@ -46,19 +46,36 @@ TOTALS = {"loss_energy": ("J", "∫ i²R dt"),
           "electrical_energy": ("J", "∫ max(motor power + i²R, 0) dt (no regeneration)")}
 
 
-def project_motions(project, names=None):
-    """(model, [engine Motion]) of the project's robot and its trajectories `names` (default
-    all), generated from their specs."""
-    model = project.robot.build()
-    base = None if project.robot.base_motion.is_still else project.robot.base_motion
-    names = list(project.trajectories) if names is None else list(names)
+def project_motions(robot, trajectories: dict, names=None):
+    """(model, [engine Motion]) of `robot` (a RobotSpec) and the trajectory specs `names`
+    (default all) of `trajectories` (name -> TrajectorySpec)."""
+    model = robot.build()
+    base = None if robot.base_motion.is_still else robot.base_motion
+    names = list(trajectories) if names is None else list(names)
     motions = []
     for name in names:
-        if name not in project.trajectories:
-            raise MBMAPError(project.missing_message(name))
-        tr = project.trajectories[name].generate(model, name)
+        if name not in trajectories:
+            raise MBMAPError(f"no trajectory named {name!r}")
+        tr = trajectories[name].generate(model, name)
         motions.append(Motion(name, tr.t, tr.q, tr.qd, tr.qdd, base))
     return model, motions
+
+
+def select_for(robot, trajectories: dict, motors_path, gearboxes_path, objective="mass"):
+    """Select the drives of `robot` on every trajectory spec of `trajectories` from the
+    catalogue files: (engine Selection, check_drives dict of the choice)."""
+    motors = read_catalog(motors_path, "motors")
+    gearboxes = read_catalog(gearboxes_path, "gearboxes")
+    model, motions = project_motions(robot, trajectories)
+    selection = select_drives(model, motions, motors, gearboxes, objective)
+    return selection, check_drives(model, selection.drives, motions)
+
+
+def catalogue_sources(motors_path, gearboxes_path) -> dict:
+    """The catalogues' identity stored with a selection: absolute paths and sha256."""
+    return {"motors_file": os.path.abspath(motors_path), "motors_sha256": _sha256(motors_path),
+            "gearboxes_file": os.path.abspath(gearboxes_path),
+            "gearboxes_sha256": _sha256(gearboxes_path)}
 
 
 def _sha256(path) -> str:
@@ -70,17 +87,12 @@ def size_project(path, motors_path, gearboxes_path, objective="mass", *, store=T
     """Select every joint's drive for the project `path` from the catalogue files on all its
     trajectories; store the choice (if every joint has a fitting drive and `store`). Returns
     (selection, checks) (engine.drive_selection.Selection, check_drives dict)."""
-    motors = read_catalog(motors_path, "motors")
-    gearboxes = read_catalog(gearboxes_path, "gearboxes")
     project = load_project(path)
-    model, motions = project_motions(project)
-    selection = select_drives(model, motions, motors, gearboxes, objective)
-    checks = check_drives(model, selection.drives, motions)
+    selection, checks = select_for(project.robot, project.trajectories, motors_path,
+                                   gearboxes_path, objective)
     if store and selection.feasible:
-        sources = {"motors_file": os.path.abspath(motors_path), "motors_sha256": _sha256(motors_path),
-                   "gearboxes_file": os.path.abspath(gearboxes_path),
-                   "gearboxes_sha256": _sha256(gearboxes_path)}
-        store_selection(path, project, selection, checks, sources)
+        store_selection(path, project, selection, checks,
+                        catalogue_sources(motors_path, gearboxes_path))
     return selection, checks
 
 
