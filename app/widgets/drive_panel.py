@@ -36,6 +36,7 @@ _ERROR_STYLE = "color: #c00000;"
 
 def _item(text, align_right=False):
     it = QTableWidgetItem(text)
+    it.setToolTip(text)
     it.setFlags(it.flags() & ~Qt.ItemFlag.ItemIsEditable)
     if align_right:
         it.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
@@ -48,6 +49,8 @@ def _table(columns):
     t.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
     t.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
     t.verticalHeader().hide()
+    t.verticalHeader().setDefaultSectionSize(22)
+    t.setWordWrap(False)
     t.horizontalHeader().setStretchLastSection(True)
     return t
 
@@ -241,8 +244,9 @@ class DrivePanel(QWidget):
         drive = self.selection.drives[j]
         m = drive.motor
         w = np.linspace(0.0, m.max_speed, 200)
-        self.plot.plot(w * RPM, envelope_torque([m], w[:, None])[:, 0], pen=pen(0, 2.2),
-                       name=f"{m.name} envelope")
+        limit = envelope_torque([m], w[:, None])[:, 0]
+        self.plot.plot(np.append(w, m.max_speed) * RPM, np.append(limit, 0.0), pen=pen(0, 2.2),
+                       name=f"{m.name} envelope")             # ends at the maximum speed
         self.plot.plot([0, m.max_speed * RPM], [m.rated_torque] * 2,
                        pen=pen(0, 1.4, style=Qt.PenStyle.DashLine), name="continuous")
         for k, (name, res) in enumerate(self.checks.items()):

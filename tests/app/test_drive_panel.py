@@ -48,7 +48,8 @@ def test_select_fills_choice_candidates_and_plot(make_window, qtbot):
     assert len(items) == 2 + len(panel.checks)          # envelope, continuous, one per trajectory
     x, y = items[0].getData()
     motor = sel.drives[1].motor
-    assert y == pytest.approx(envelope_torque([motor], (x * 2 * np.pi / 60)[:, None])[:, 0])
+    assert y[:-1] == pytest.approx(envelope_torque([motor], (x[:-1] * 2 * np.pi / 60)[:, None])[:, 0])
+    assert (x[-1], y[-1]) == pytest.approx((motor.max_speed * 60 / (2 * np.pi), 0.0))
     px, py = items[2].getData()
     assert len(px) == len(panel.checks["default"]["time"]) and np.all(py >= 0)
 
