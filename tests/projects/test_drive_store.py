@@ -81,3 +81,23 @@ def test_objectives_change_the_choice(t3_file, cli):
     assert picks["margin"] != picks["mass"]
     assert drive_store.read_selection(t3_file)["mass"].sum() >= mass
     assert np.all(drive_store.read_selection(t3_file)["candidate_worst"] >= 0)
+
+
+def test_massless_ideal_drives_reproduce_the_runs_sizing_figures(t3_file):
+    """The drive check's output torque is the rigid-body effort the runner computed: with
+    massless drives of efficiency 1, its RMS and peak equal the stored result's sizing figures
+    (another code path: the chunked runner and engine.sizing)."""
+    from mbmap.engine.drive_selection import check_drives
+    from mbmap.engine.drives import Drive
+    from mbmap.projects.h5file import open_file
+    from mbmap.projects import h5sizing
+    from tests.engine.test_drives import gearbox, motor
+    project = load_project(t3_file)
+    model, motions = drive_store.project_motions(project.robot, project.trajectories)
+    ideal = [Drive(motor("M", 1e3, mass=0.0), gearbox("G", 10.0, mass=0.0))] * model.n_active
+    checks = check_drives(model, ideal, motions)["default"]["checks"]
+    with open_file(t3_file) as f:
+        sizing = h5sizing.read(f["results/default"])
+    assert checks["gearbox_rated_torque"]["demand"] == pytest.approx(sizing["rms_effort"], rel=1e-12)
+    assert checks["gearbox_peak_torque"]["demand"] == pytest.approx(sizing["peak_effort"], rel=1e-12)
+    assert checks["gearbox_peak_torque"]["time"] == pytest.approx(sizing["peak_effort_time"])
