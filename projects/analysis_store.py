@@ -73,13 +73,35 @@ def store_payload_capacity(path, effort_limits, trajectory: str = "default") -> 
     return {**cap, "time": float(traj.t[cap["pose"]])}
 
 
+def stale_reasons(project, fingerprint: str, trajectory_fingerprints: dict | None = None) -> list:
+    """Why an analysis made for the robot `fingerprint` (and, when given, the trajectories
+    name -> fingerprint of robot + trajectory) no longer describes `project`; empty if current."""
+    reasons = [] if fingerprint == robot_fingerprint(project.robot) else ["the robot changed"]
+    if trajectory_fingerprints is None:
+        return reasons
+    for name, fp in trajectory_fingerprints.items():
+        if name not in project.trajectories:
+            reasons.append(f"trajectory '{name}' was removed")
+        elif fp != project.fingerprint(name):
+            reasons.append(f"trajectory '{name}' changed")
+    return reasons + [f"trajectory '{n}' is not checked" for n in project.trajectories
+                      if n not in trajectory_fingerprints]
+
+
+def _text(value):
+    return value.decode() if isinstance(value, bytes) else value
+
+
 def read_analyses(path) -> dict:
-    """name -> (attrs dict, current: bool) of the analyses stored in the project file."""
+    """name -> (attrs dict, current: bool) of the analyses stored in the project file; an
+    analysis with a `trajectories/<name>` group per trajectory is current only while each
+    trajectory's fingerprint still matches too."""
     project = load_project(path)
-    current = robot_fingerprint(project.robot)
     out = {}
     with h5py.File(os.fspath(path), "r") as f:
         for name, g in f.get("analysis", {}).items():
-            attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
-            out[name] = (attrs, attrs.get("fingerprint") == current)
+            attrs = {k: _text(v) for k, v in g.attrs.items()}
+            trajectories = ({t: _text(sub.attrs.get("fingerprint")) for t, sub in g["trajectories"].items()}
+                            if "trajectories" in g else None)
+            out[name] = (attrs, not stale_reasons(project, attrs.get("fingerprint"), trajectories))
     return out

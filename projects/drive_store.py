@@ -30,7 +30,7 @@ from mbmap.engine.drive_selection import Motion, check_drives, select_drives
 from mbmap.engine.drives import CHECKS
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
-from .analysis_store import robot_fingerprint
+from .analysis_store import robot_fingerprint, stale_reasons
 from .drive_catalog import read_catalog
 from .h5file import load_project, open_file, rewrite
 from .h5results import COMPRESSION
@@ -170,15 +170,7 @@ def read_selection(path) -> dict | None:
         except (OSError, KeyError) as exc:
             raise ProjectFileError(f"{where}: cannot read the stored selection, the file is "
                                    f"damaged ({str(exc).split('(')[0].strip()})") from None
-    stale = []
-    if attrs.get("fingerprint") != robot_fingerprint(project.robot):
-        stale.append("the robot changed")
-    for name, t in out["trajectories"].items():
-        if name not in project.trajectories:
-            stale.append(f"trajectory '{name}' was removed")
-        elif t["fingerprint"] != project.fingerprint(name):
-            stale.append(f"trajectory '{name}' changed")
-    stale += [f"trajectory '{n}' is not checked" for n in project.trajectories
-              if n not in out["trajectories"]]
+    stale = stale_reasons(project, attrs.get("fingerprint"),
+                          {name: t["fingerprint"] for name, t in out["trajectories"].items()})
     out["stale"] = stale
     return out

@@ -108,7 +108,9 @@ def describe(path) -> tuple[str, MBMAPError | None]:
     if analyses:
         lines.append(f"analyses ({len(analyses)}):")
         for name, (attrs, current) in analyses.items():
-            state = "current" if current else "STALE (robot changed since; re-run mbmap analyze)"
+            why = ("robot or trajectory changed since; re-run mbmap size" if name == "drive_selection"
+                   else "robot changed since; re-run mbmap analyze")
+            state = "current" if current else f"STALE ({why})"
             extra = f", capacity {attrs['mass']:.4g} kg" if "mass" in attrs else ""
             lines.append(f"  {name}: {state}{extra}")
     lines += _sweep_lines(path)

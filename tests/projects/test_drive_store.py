@@ -40,12 +40,14 @@ def test_size_prints_stores_and_goes_stale(t3_file, cli):
         assert datasets and all(d.fletcher32 for d in datasets)
     assert cli("run", t3_file, "-q")[0] == 0                   # a run keeps the selection
     assert drive_store.read_selection(t3_file)["stale"] == []
+    assert "drive_selection: current" in cli("info", t3_file)[1]
 
     spec = project.trajectories["default"]
     changed = replace(project, trajectories={**project.trajectories,
                                              "default": TrajectorySpec(spec.kind, spec.params, rate=50.0)})
     save_project(changed, str(t3_file))
     assert drive_store.read_selection(t3_file)["stale"] == ["trajectory 'default' changed"]
+    assert "drive_selection: STALE (robot or trajectory changed since; re-run mbmap size)" in cli("info", t3_file)[1]
     moved = replace(changed, robot=changed.robot.with_param(1, "l1", 0.5))
     save_project(moved, str(t3_file))
     assert "the robot changed" in drive_store.read_selection(t3_file)["stale"]
