@@ -169,3 +169,11 @@ def check_drives(model: Model, drives, motions) -> dict:
                              for v in violations(res["checks"], j)]
         out[m.name] = res
     return out
+
+
+def given_drives(model: Model, drives, motions) -> Selection:
+    """The drives (n_active,) a designer chose, checked like a selection's (objective "given",
+    one pass, each joint's only candidate its own drive) so that they print and store alike."""
+    carrying = with_drives(model, drives)
+    ranked = tuple(joint_candidates(carrying, j, [d], motions) for j, d in enumerate(drives))
+    return Selection(tuple(drives), ranked, 1, "given", carrying)

@@ -2,7 +2,8 @@
 choose every active joint's motor and gearbox from the catalogues on all the project's
 trajectories, with the drives' masses fed back, print the choice and its margins and store it
 (projects.drive_store). Where no combination fits a joint, print which rating it misses and by
-how much, store nothing and exit 2."""
+how much, store nothing and exit 2. With `--check M+G,...` check those drives instead: every
+violation printed with its trajectory and time, and stored."""
 from __future__ import annotations
 
 import math
@@ -21,6 +22,9 @@ def add_parser(sub) -> None:
                    help="gearbox catalogue (CSV or JSON)")
     s.add_argument("--objective", choices=OBJECTIVES, default="mass",
                    help="rank the fitting drives by mass (default), price or margin")
+    s.add_argument("--check", metavar="M+G,M+G,...",
+                   help="check these drives (one MOTOR+GEARBOX per active joint, base first) "
+                   "instead of selecting; every violation is printed with its time, and stored")
     s.add_argument("--candidates", type=int, default=0, metavar="K",
                    help="also list the K best combinations of every joint")
     s.set_defaults(func=run)
@@ -45,8 +49,10 @@ def worst_check(candidate) -> str:
 def report(selection, checks) -> str:
     """The text `mbmap size` prints for a Selection and its check_drives dict."""
     names = selection.model.active_names
-    lines = [f"objective: {selection.objective}; fixed point after {selection.passes} passes "
-             "(tool to base, drive masses fed back)",
+    head = ("given drives, their masses on the robot" if selection.objective == "given" else
+            f"objective: {selection.objective}; fixed point after {selection.passes} passes "
+            "(tool to base, drive masses fed back)")
+    lines = [head,
              f"{'joint':<22} {'motor + gearbox':<22} {'mass kg':>8} {'margin':>8}  limited by"]
     for j, (drive, ranked) in enumerate(zip(selection.drives, selection.candidates)):
         best = ranked[0]
@@ -76,13 +82,29 @@ def candidates_text(selection, k: int) -> str:
     return "\n".join(lines)
 
 
+def violations_text(selection, checks) -> str:
+    """Every failed check of the chosen drives, per trajectory, with its time."""
+    names = selection.model.active_names
+    lines = []
+    for trajectory, res in checks.items():
+        for v in res["violations"]:
+            lines.append(f"VIOLATION joint {v['joint'] + 1} ({names[v['joint']]}), "
+                         + failure_text({**v, "trajectory": trajectory}))
+    return "\n".join(lines)
+
+
 def run(args) -> int:
     from . import drive_store
     if args.candidates < 0:
         raise MBMAPError(f"--candidates: expected K >= 0, got {args.candidates}")
     selection, checks = drive_store.size_project(args.project, args.motors, args.gearboxes,
-                                                 args.objective)
+                                                 args.objective, given=args.check)
     print(report(selection, checks))
+    if args.check is not None:
+        found = violations_text(selection, checks)
+        print(found or "every drive fits on every trajectory")
+        print(f"{args.project}: stored as analysis 'drive_selection' (given drives)")
+        return 0
     if args.candidates:
         print(candidates_text(selection, args.candidates))
     short = selection.shortfalls()

@@ -26,7 +26,9 @@ import os
 import h5py
 import numpy as np
 
-from mbmap.engine.drive_selection import Motion, check_drives, select_drives
+from mbmap.engine.drive_selection import (OBJECTIVES, Motion, check_drives, given_drives,
+                                          select_drives)
+from mbmap.engine.drives import Drive
 from mbmap.engine.drives import CHECKS
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
@@ -61,13 +63,45 @@ def project_motions(robot, trajectories: dict, names=None):
     return model, motions
 
 
-def select_for(robot, trajectories: dict, motors_path, gearboxes_path, objective="mass"):
+def _named(items, name, path):
+    for item in items:
+        if item.name == name:
+            return item
+    known = ", ".join(i.name for i in items[:8]) + (", ..." if len(items) > 8 else "")
+    raise MBMAPError(f"{path}: no item named {name!r} (the catalogue has {known})")
+
+
+def named_drives(text, motors, gearboxes, motors_path, gearboxes_path, n_active) -> list:
+    """Drives from "MOTOR+GEARBOX,MOTOR+GEARBOX,..." (one per active joint, base first)."""
+    entries = [e.strip() for e in text.split(",")]
+    if len(entries) != n_active:
+        raise MBMAPError(f"--check: {len(entries)} drive(s) given, the robot has {n_active} "
+                         "active joints (one MOTOR+GEARBOX each, base first)")
+    drives = []
+    for k, entry in enumerate(entries, start=1):
+        parts = [p.strip() for p in entry.split("+")]
+        if len(parts) != 2 or not all(parts):
+            raise MBMAPError(f"--check: drive {k} {entry!r}: expected MOTOR+GEARBOX")
+        drives.append(Drive(_named(motors, parts[0], motors_path),
+                            _named(gearboxes, parts[1], gearboxes_path)))
+    return drives
+
+
+def select_for(robot, trajectories: dict, motors_path, gearboxes_path, objective="mass",
+               given: str | None = None):
     """Select the drives of `robot` on every trajectory spec of `trajectories` from the
-    catalogue files: (engine Selection, check_drives dict of the choice)."""
+    catalogue files — or, with `given` ("M+G,M+G,..."), check those: (engine Selection,
+    check_drives dict of the choice)."""
     motors = read_catalog(motors_path, "motors")
     gearboxes = read_catalog(gearboxes_path, "gearboxes")
     model, motions = project_motions(robot, trajectories)
-    selection = select_drives(model, motions, motors, gearboxes, objective)
+    if not motions:
+        raise MBMAPError("the project has no trajectory to check the drives on")
+    if given is None:
+        selection = select_drives(model, motions, motors, gearboxes, objective)
+    else:
+        drives = named_drives(given, motors, gearboxes, motors_path, gearboxes_path, model.n_active)
+        selection = given_drives(model, drives, motions)
     return selection, check_drives(model, selection.drives, motions)
 
 
@@ -83,14 +117,16 @@ def _sha256(path) -> str:
         return hashlib.sha256(fh.read()).hexdigest()
 
 
-def size_project(path, motors_path, gearboxes_path, objective="mass", *, store=True):
+def size_project(path, motors_path, gearboxes_path, objective="mass", *, given=None, store=True):
     """Select every joint's drive for the project `path` from the catalogue files on all its
-    trajectories; store the choice (if every joint has a fitting drive and `store`). Returns
-    (selection, checks) (engine.drive_selection.Selection, check_drives dict)."""
+    trajectories (or check the `given` ones, select_for); store the choice if `store` and
+    every joint's drive fits (a check of given drives is stored even when some do not: it is
+    the designer's record of them). Returns (selection, checks)
+    (engine.drive_selection.Selection, check_drives dict)."""
     project = load_project(path)
     selection, checks = select_for(project.robot, project.trajectories, motors_path,
-                                   gearboxes_path, objective)
-    if store and selection.feasible:
+                                   gearboxes_path, objective, given)
+    if store and (selection.feasible or given is not None):
         store_selection(path, project, selection, checks,
                         catalogue_sources(motors_path, gearboxes_path))
     return selection, checks
@@ -102,9 +138,11 @@ def _dataset(group, name, value, unit, text):
 
 
 def store_selection(path, project, selection, checks, sources: dict) -> None:
-    """Write the selection and its checks as /analysis/drive_selection of `path` (atomic)."""
+    """Write the selection and its checks as /analysis/drive_selection of `path` (atomic).
+    Given drives (objective "given") have no candidate tables."""
     drives = selection.drives
-    names = sorted((c.drive for c in selection.candidates[0]), key=lambda d: d.name)
+    selected = selection.objective in OBJECTIVES
+    names = sorted((c.drive for c in selection.candidates[0]), key=lambda d: d.name) if selected else []
     order = {d.name: i for i, d in enumerate(names)}
     with rewrite(project, path, keep=list(project.results), source=path) as f:
         a = f.require_group("analysis")
@@ -125,11 +163,12 @@ def store_selection(path, project, selection, checks, sources: dict) -> None:
         _dataset(g, "mass", [d.mass for d in drives], "kg", "drive mass (motor + gearbox)")
         _dataset(g, "price", [np.nan if d.price is None else d.price for d in drives], "",
                  "drive price (NaN: unknown)")
-        worst = np.array([[c.worst for c in sorted(cands, key=lambda c: order[c.drive.name])]
-                          for cands in selection.candidates])
-        rank = np.array([[order[c.drive.name] for c in cands] for cands in selection.candidates])
-        _dataset(g, "candidate_worst", worst, "", "worst utilisation of every combination")
-        _dataset(g, "candidate_rank", rank, "", "combination indices, best first")
+        if selected:
+            worst = np.array([[c.worst for c in sorted(cands, key=lambda c: order[c.drive.name])]
+                              for cands in selection.candidates])
+            rank = np.array([[order[c.drive.name] for c in cands] for cands in selection.candidates])
+            _dataset(g, "candidate_worst", worst, "", "worst utilisation of every combination")
+            _dataset(g, "candidate_rank", rank, "", "combination indices, best first")
         for name, res in checks.items():
             t = g.create_group(f"trajectories/{name}")
             t.attrs["fingerprint"] = project.fingerprint(name)

@@ -103,3 +103,49 @@ def test_massless_ideal_drives_reproduce_the_runs_sizing_figures(t3_file):
     assert checks["gearbox_rated_torque"]["demand"] == pytest.approx(sizing["rms_effort"], rel=1e-12)
     assert checks["gearbox_peak_torque"]["demand"] == pytest.approx(sizing["peak_effort"], rel=1e-12)
     assert checks["gearbox_peak_torque"]["time"] == pytest.approx(sizing["peak_effort_time"])
+
+
+def test_damaged_stored_bytes_are_found_by_the_checksum(t3_file, cli):
+    from mbmap.engine.errors import ProjectFileError
+    assert cli("size", t3_file, "--motors", EXAMPLE_MOTORS, "--gearboxes", EXAMPLE_GEARBOXES)[0] == 0
+    with h5py.File(t3_file, "r") as f:
+        info = f["analysis/drive_selection/trajectories/default/motor_torque"].id.get_chunk_info(0)
+    with open(t3_file, "r+b") as fh:
+        fh.seek(info.byte_offset + info.size // 2)
+        byte = fh.read(1)
+        fh.seek(info.byte_offset + info.size // 2)
+        fh.write(bytes([byte[0] ^ 0xFF]))
+    with pytest.raises(ProjectFileError, match=r"t3\.h5:/analysis/drive_selection: cannot read the "
+                       r"stored selection, the file is damaged"):
+        drive_store.read_selection(t3_file)
+
+
+def test_check_given_drives_names_every_violation_with_its_time(t3_file, cli):
+    drives = "ILL-M60+ILL-G50,ILL-M60+ILL-G50,ILL-M40+ILL-G50," + ",".join(["ILL-M20+ILL-G10"] * 3)
+    code, out, err = cli("size", t3_file, "--motors", EXAMPLE_MOTORS, "--gearboxes",
+                         EXAMPLE_GEARBOXES, "--check", drives)
+    assert code == 0, err
+    assert "given drives, their masses on the robot" in out
+    lines = [line for line in out.splitlines() if line.startswith("VIOLATION")]
+    assert ("VIOLATION joint 2 (2_seven_bar/A), gearbox rated output torque (RMS): 30.15 > 20 N m "
+            "(+50.7 %) on 'default' over the whole trajectory (RMS)") in lines
+    peak = [line for line in lines if "joint 3" in line and "motor peak torque" in line and "'default'" in line]
+    assert len(peak) == 1 and " > 0.5 N m " in peak[0] and "at t = " in peak[0]
+    stored = drive_store.read_selection(t3_file)
+    assert stored["attrs"]["objective"] == "given" and "candidate_worst" not in stored
+    res = stored["trajectories"]["default"]
+    j, t = 2, float(peak[0].split("at t = ")[1].split(" s")[0])
+    i = int(np.argmax(np.abs(res["motor_torque"][:, j])))
+    assert res["motor_peak_torque_time"][j] == res["time"][i] and round(res["time"][i], 2) == round(t, 2)
+    assert res["motor_peak_torque_utilisation"][j] > 1
+
+
+def test_check_refuses_unknown_names_and_wrong_counts(t3_file, cli, tmp_path):
+    before = file_hashes(tmp_path)
+    code, _, err = cli("size", t3_file, "--motors", EXAMPLE_MOTORS, "--gearboxes",
+                       EXAMPLE_GEARBOXES, "--check", ",".join(["ILL-M60+ILL-G7"] * 6))
+    assert code == 2 and f"{EXAMPLE_GEARBOXES}: no item named 'ILL-G7'" in err
+    code, _, err = cli("size", t3_file, "--motors", EXAMPLE_MOTORS, "--gearboxes",
+                       EXAMPLE_GEARBOXES, "--check", "ILL-M60")
+    assert code == 2 and "the robot has 6 active joints" in err
+    assert file_hashes(tmp_path) == before
