@@ -33,6 +33,12 @@ _PUBLIC = {
     "save_project": "mbmap.projects.h5file",
     "read_result": "mbmap.projects.h5file",
     "run_project": "mbmap.projects.runner",
+    "Motor": "mbmap.engine.drives",
+    "Gearbox": "mbmap.engine.drives",
+    "Drive": "mbmap.engine.drives",
+    "select_drives": "mbmap.engine.drive_selection",
+    "check_drives": "mbmap.engine.drive_selection",
+    "read_catalog": "mbmap.projects.drive_catalog",
 }
 
 __all__ = ["__version__", *_PUBLIC]
