@@ -94,3 +94,23 @@ def test_store_in_project_and_stale_after_an_edit(qtbot, settings, tmp_path):
     w.doc.undo_stack.setClean()
     w.service.cancel()
     w.service.wait(5000)
+
+
+def test_a_joint_nothing_fits_shows_in_red_with_the_missed_rating(make_window, qtbot, tmp_path):
+    w = make_window()
+    panel = w.drive_panel
+    tiny = tmp_path / "tiny.csv"
+    tiny.write_text("name, rated_torque [N m], peak_torque [N m], no_load_speed [rpm], "
+                    "max_speed [rpm], rotor_inertia [kg cm^2], torque_constant [N m/A], "
+                    "resistance [ohm], mass [kg]\nTiny, 0.01, 0.03, 8000, 8000, 0.005, 0.012, 1.2, 0.05\n")
+    panel.motors.setText("")
+    qtbot.keyClicks(panel.motors, str(tiny))
+    click(qtbot, panel.select_button)
+    assert panel.selection is not None and not panel.selection.feasible
+    assert panel.status.text().startswith("No drive fits joint 1 (1_base_revolute/turn)")
+    assert "c00000" in panel.status.styleSheet() and not panel.store_button.isEnabled()
+    cell = panel.choice.item(0, 4)
+    assert cell.text().startswith("DOES NOT FIT: ") and " > " in cell.text()
+    assert cell.foreground().color() == Qt.GlobalColor.red
+    shown_red = [j for j in range(6) if panel.choice.item(j, 4).text().startswith("DOES NOT FIT")]
+    assert shown_red == [j for j, _ in panel.selection.shortfalls()]
