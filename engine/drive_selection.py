@@ -20,13 +20,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .drives import CHECKS, Drive, check_columns, violations, with_drives, worst_utilisation
+from .drives import CHECKS, Drive, check_columns, violations, with_drives
 from .dynamics import inverse_dynamics
 from .errors import MBMAPError
 from .model import Model
 
 OBJECTIVES = ("mass", "price", "margin")
 MAX_PASSES = 20
+BLOCK_VALUES = 1 << 21     # samples × combinations checked at once: bounded memory
 
 
 @dataclass(frozen=True)
@@ -102,24 +103,28 @@ def _rank_key(objective):
 
 def joint_candidates(model: Model, joint: int, combos, motions, objective="mass") -> list:
     """Every Drive of `combos` on active joint `joint` of `model` (which carries the other
-    drives), checked on every Motion, ranked by `objective`."""
-    worst = {k: (np.zeros(len(combos)), [""] * len(combos), np.full(len(combos), np.nan))
-             for k in CHECKS}
+    drives), checked on every Motion, ranked by `objective`. The combinations go through
+    check_columns side by side, in blocks of at most BLOCK_VALUES samples × combinations."""
+    n_combos = len(combos)
+    worst = {k: (np.zeros(n_combos), [""] * n_combos, np.full(n_combos, np.nan)) for k in CHECKS}
     failures = [[] for _ in combos]
     for m in motions:
-        tau = inverse_dynamics(model, m.q, m.qd, m.qdd, m.base, times=m.t)[:, joint]
-        k = len(combos)
-        cols = (np.repeat(a[:, joint, None], k, axis=1) for a in (np.asarray(m.qd), np.asarray(m.qdd)))
-        out = check_columns(combos, m.t, np.repeat(tau[:, None], k, axis=1), *cols)
-        for key, c in out["checks"].items():
-            u, names, times = worst[key]
-            better = c["utilisation"] > u
-            u[better] = c["utilisation"][better]
-            times[better] = c["time"][better]
-            for i in np.nonzero(better)[0]:
-                names[i] = m.name
-        for i in range(len(combos)):
-            failures[i] += [{**v, "trajectory": m.name} for v in violations(out["checks"], i)]
+        n = len(m.t)
+        columns = [np.asarray(a, float)[:, joint, None] for a in (m.qd, m.qdd)]
+        columns.insert(0, inverse_dynamics(model, m.q, m.qd, m.qdd, m.base, times=m.t)[:, joint, None])
+        step = max(1, BLOCK_VALUES // n)
+        for start in range(0, n_combos, step):
+            block = combos[start:start + step]
+            out = check_columns(block, m.t, *(np.broadcast_to(c, (n, len(block))) for c in columns))
+            for key, c in out["checks"].items():
+                u, names, times = worst[key]
+                better = np.nonzero(c["utilisation"] > u[start:start + len(block)])[0]
+                u[start + better] = c["utilisation"][better]
+                times[start + better] = c["time"][better]
+                for i in better:
+                    names[start + i] = m.name
+            for i in range(len(block)):
+                failures[start + i] += [{**v, "trajectory": m.name} for v in violations(out["checks"], i)]
     cands = [Candidate(d, {k: (float(worst[k][0][i]), worst[k][1][i], float(worst[k][2][i]))
                            for k in CHECKS},
                        tuple(sorted(failures[i], key=lambda v: -v["over"])))

@@ -107,16 +107,17 @@ CHECKS = {
 CHECK_KEYS = tuple(CHECKS)
 
 
-def _column(drives, attr):
-    return np.array([float(getattr(d, attr)) for d in drives])
+def _values(items, attr) -> np.ndarray:
+    """(k,) attribute `attr` of each of k catalogue items."""
+    return np.array([float(getattr(item, attr)) for item in items])
 
 
 def envelope_torque(motors, speed) -> np.ndarray:
     """Largest |motor torque| [N m] each motor gives at |speed| (N, k) [rad/s], motors (k,):
     min(peak, kt² (w_0 − |w|) / R) up to the maximum speed, zero beyond."""
-    peak, w0, wmax, kt, R = (np.array([float(getattr(m, a)) for m in motors]) for a in
-                             ("peak_torque", "no_load_speed", "max_speed", "torque_constant",
-                              "resistance"))
+    peak, w0, wmax, kt, R = (_values(motors, a) for a in ("peak_torque", "no_load_speed",
+                                                          "max_speed", "torque_constant",
+                                                          "resistance"))
     w = np.abs(speed)
     line = kt * kt * (w0 - w) / R
     return np.where(w <= wmax, np.clip(np.minimum(peak, line), 0.0, None), 0.0)
@@ -147,14 +148,14 @@ def check_columns(drives, t, tau_out, qd, qdd) -> dict:
     tau_out, qd, qdd = (np.asarray(a, float) for a in (tau_out, qd, qdd))
     if len(t) < 2:
         raise MBMAPError("a drive check needs a trajectory of at least two samples")
-    G, eta = _column([d.gearbox for d in drives], "ratio"), _column([d.gearbox for d in drives], "efficiency")
+    motors, boxes = [d.motor for d in drives], [d.gearbox for d in drives]
+    G, eta = _values(boxes, "ratio"), _values(boxes, "efficiency")
     joint, motor_side = drive_efforts([d.actuator for d in drives], tau_out, qd, qdd)
     rotor = motor_side - tau_out / G                      # G J qdd: the rotor's own inertia
     forward = tau_out * qd >= 0
     torque = rotor + tau_out / G * np.where(forward, 1.0 / eta, eta)
     speed = G * qd
-    motors = [d.motor for d in drives]
-    kt, R = _column(motors, "torque_constant"), _column(motors, "resistance")
+    kt, R = _values(motors, "torque_constant"), _values(motors, "resistance")
     current = torque / kt
     loss = R * current ** 2
     electrical = np.maximum(torque * speed + loss, 0.0)
@@ -168,25 +169,19 @@ def check_columns(drives, t, tau_out, qd, qdd) -> dict:
     peak_tm, peak_tm_t = _peak(torque, t)
     peak_w, peak_w_t = _peak(speed, t)
     peak_out, peak_out_t = _peak(tau_out, t)
-    put("motor_peak_torque", peak_tm, _column(motors, "peak_torque"), peak_tm_t)
-    put("motor_rated_torque", np.sqrt(np.mean(torque ** 2, axis=0)), _column(motors, "rated_torque"), nan)
-    put("motor_speed", peak_w, _column(motors, "max_speed"), peak_w_t)
+    put("motor_peak_torque", peak_tm, _values(motors, "peak_torque"), peak_tm_t)
+    put("motor_rated_torque", np.sqrt(np.mean(torque ** 2, axis=0)), _values(motors, "rated_torque"), nan)
+    put("motor_speed", peak_w, _values(motors, "max_speed"), peak_w_t)
     limit = envelope_torque(motors, speed)
     worst = np.argmax(_ratio(np.abs(torque), limit), axis=0)
     at = np.arange(len(drives))
     put("envelope", np.abs(torque)[worst, at], limit[worst, at], t[worst])
-    boxes = [d.gearbox for d in drives]
-    put("gearbox_peak_torque", peak_out, _column(boxes, "peak_torque"), peak_out_t)
-    put("gearbox_rated_torque", np.sqrt(np.mean(tau_out ** 2, axis=0)), _column(boxes, "rated_torque"), nan)
-    put("gearbox_input_speed", peak_w, _column(boxes, "max_input_speed"), peak_w_t)
+    put("gearbox_peak_torque", peak_out, _values(boxes, "peak_torque"), peak_out_t)
+    put("gearbox_rated_torque", np.sqrt(np.mean(tau_out ** 2, axis=0)), _values(boxes, "rated_torque"), nan)
+    put("gearbox_input_speed", peak_w, _values(boxes, "max_input_speed"), peak_w_t)
     return {"motor_torque": torque, "motor_speed": speed, "current": current, "loss_power": loss,
             "joint_effort": joint, "loss_energy": np.trapezoid(loss, t, axis=0),
             "electrical_energy": np.trapezoid(electrical, t, axis=0), "checks": checks}
-
-
-def worst_utilisation(checks: dict) -> np.ndarray:
-    """(k,) the largest utilisation over every check; the drive fits where it is <= 1."""
-    return np.max([c["utilisation"] for c in checks.values()], axis=0)
 
 
 def violations(checks: dict, index: int) -> list:

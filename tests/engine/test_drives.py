@@ -173,3 +173,19 @@ def test_nothing_fits_names_the_joint_the_rating_and_by_how_much():
     assert worst["demand"] == pytest.approx(peak_tm, rel=1e-3)      # the sampled peak
     assert worst["excess"] == pytest.approx(worst["demand"] - 0.3 * peak_tm, rel=REL)
     assert worst["time"] == pytest.approx(t[np.argmax(np.abs(np.sin(w * t)))])
+
+
+def test_combinations_checked_in_blocks_rank_alike(monkeypatch):
+    """A large catalogue goes through in blocks (bounded memory): the same ranking and figures."""
+    from mbmap.engine import drive_selection
+    I, A, w = 0.5, 0.6, 4.0
+    t = np.linspace(0, 2 * math.pi / w, 301)
+    motion = Motion("swing", t, (A * np.sin(w * t))[:, None], (A * w * np.cos(w * t))[:, None],
+                    (-A * w * w * np.sin(w * t))[:, None])
+    motors, boxes = synthetic_catalogue(I * A * w * w, A * w)
+    whole = select_drives(one_joint(I), [motion], motors, boxes).candidates[0]
+    monkeypatch.setattr(drive_selection, "BLOCK_VALUES", 2 * len(t) + 1)    # 2 per block
+    blocks = select_drives(one_joint(I), [motion], motors, boxes).candidates[0]
+    assert [c.drive.name for c in blocks] == [c.drive.name for c in whole]
+    assert [c.utilisation for c in blocks] == [c.utilisation for c in whole]
+    assert [c.failures for c in blocks] == [c.failures for c in whole]
