@@ -187,5 +187,5 @@ def test_combinations_checked_in_blocks_rank_alike(monkeypatch):
     monkeypatch.setattr(drive_selection, "BLOCK_VALUES", 2 * len(t) + 1)    # 2 per block
     blocks = select_drives(one_joint(I), [motion], motors, boxes).candidates[0]
     assert [c.drive.name for c in blocks] == [c.drive.name for c in whole]
-    assert [c.utilisation for c in blocks] == [c.utilisation for c in whole]
-    assert [c.failures for c in blocks] == [c.failures for c in whole]
+    assert [repr(c.utilisation) for c in blocks] == [repr(c.utilisation) for c in whole]   # NaN times
+    assert [repr(c.failures) for c in blocks] == [repr(c.failures) for c in whole]
