@@ -90,8 +90,9 @@ def base_motion_at(base_motion, n_samples: int, idx=None):
     indexed by the preview's `idx`."""
     if base_motion is None or base_motion.is_still:
         return None
-    if idx is None:
-        return base_motion
+    sampled = [np.ndim(getattr(base_motion, k)) > 1 for k in ("omega", "omega_dot", "accel", "velocity")]
+    if idx is None or not any(sampled):
+        return base_motion      # the robot's own: the model carries it, no override
     parts = {}
     for k in ("omega", "omega_dot", "accel", "velocity"):
         arr = np.asarray(getattr(base_motion, k), dtype=float)

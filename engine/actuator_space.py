@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base_motion import BaseMotion
+from .base_motion import BaseMotion, resolve_base
 from .dynamics import DEFAULT_CHUNK, check_motion, inverse_dynamics
 from .model import Model
 
@@ -26,7 +26,9 @@ def mass_matrix(model: Model, q, *, chunk: int = DEFAULT_CHUNK) -> np.ndarray:
 
 def bias_forces(model: Model, q, qd, base: BaseMotion | None = None, *,
                 chunk: int = DEFAULT_CHUNK) -> np.ndarray:
-    """h(q, qd) (N, n_a): Coriolis, centrifugal, gravity, base-motion and tool-wrench terms."""
+    """h(q, qd) (N, n_a): Coriolis, centrifugal, gravity, base-motion and tool-wrench terms
+    (base None: the model's own base motion)."""
+    base = resolve_base(model, base)
     return inverse_dynamics(model, q, qd, np.zeros_like(np.asarray(q, dtype=float)), base,
                             chunk=chunk)
 
@@ -47,6 +49,7 @@ def gravity_forces(model: Model, q, *, chunk: int = DEFAULT_CHUNK) -> np.ndarray
 
 def forward_acceleration(model: Model, q, qd, tau, base: BaseMotion | None = None) -> np.ndarray:
     """Active accelerations (N, n_a) under active efforts tau (N, n_a): M⁻¹ (tau − h)."""
+    base = resolve_base(model, base)
     M = mass_matrix(model, q)
     h = bias_forces(model, q, qd, base)
     return np.linalg.solve(M, (np.asarray(tau, float) - h)[:, :, None])[:, :, 0]

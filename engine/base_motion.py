@@ -1,11 +1,12 @@
 """Motion of the robot's base: constant or sampled per time step, given in the world frame W."""
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ModelError
+from .errors import ModelError, OverrideWarning
 
 
 def _as_samples(value, n: int, what: str) -> np.ndarray:
@@ -47,3 +48,18 @@ class BaseMotion:
             arr = np.asarray(getattr(self, k), dtype=float)
             parts[k] = arr if arr.shape == (3,) else _as_samples(arr, n_total, k)[start:stop]
         return BaseMotion(**parts)
+
+
+def resolve_base(model, base: BaseMotion | None, *, stacklevel: int = 3) -> BaseMotion | None:
+    """The base motion a computation on `model` uses: `base` when given, else the one the
+    model carries from its robot description (`model.base_motion`, None for a still base).
+    A `base` that replaces a moving one the model carries warns (OverrideWarning) at the
+    caller `stacklevel` frames up (3: the caller of the function calling resolve_base)."""
+    own = model.base_motion
+    if base is None:
+        return own
+    if own is not None and base is not own:
+        warnings.warn("the base motion given replaces the robot's own base motion (from its "
+                      "robot description); leave it out to use the robot's", OverrideWarning,
+                      stacklevel=stacklevel)
+    return base

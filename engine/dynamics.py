@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import loops
-from .base_motion import BaseMotion
+from .base_motion import BaseMotion, resolve_base
 from .errors import MBMAPError
 from .model import Model
 from .reduced import effort_model
@@ -75,7 +75,9 @@ def inverse_dynamics(model: Model, q, qd, qdd, base: BaseMotion | None = None, *
                      external=True) -> np.ndarray:
     """Rigid-body active-joint efforts (N, n_active) [N m / N] for the motion q, qd, qdd
     (N, n_active). `times` (N,) [s] only names samples in error messages. gravity=False and
-    external=False leave out gravity and the constant tool wrench."""
+    external=False leave out gravity and the constant tool wrench. base: None uses the
+    model's own base motion (engine.base_motion.resolve_base)."""
+    base = resolve_base(model, base)
     q, qd, qdd = check_motion(model, q, qd, qdd)
     n_total = q.shape[0]
     tau = np.empty((n_total, model.n_active))

@@ -30,5 +30,10 @@ class PhysicsWarning(UserWarning):
     """Physically doubtful but computable input, e.g. inertia that breaks the triangle inequality."""
 
 
+class OverrideWarning(UserWarning):
+    """An explicit argument replaces what the model carries from its robot description
+    (e.g. a base motion given to evaluate while the robot has its own)."""
+
+
 class ConditioningWarning(UserWarning):
     """A closed loop passes close to a singular pose; results there are sensitive."""

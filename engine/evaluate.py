@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .base_motion import BaseMotion
+from .base_motion import BaseMotion, resolve_base
 from .dynamics import DEFAULT_CHUNK, actuator_efforts, check_motion, evaluate_chunk
 from .errors import MBMAPError
 from .kinematics import active_jacobian, body_poses, tool_pose, tree_jacobian
@@ -106,7 +106,9 @@ def evaluate_chunks(model: Model, t, q, qd, qdd, base: BaseMotion | None = None,
                     chunk: int = DEFAULT_CHUNK, velocities=True):
     """Yield (slice, evaluate_chunk output, joint-side effort, motor-side effort) chunk by
     chunk over t (N,), q, qd, qdd (N, n_active), the loops warm-started across chunks. With
-    velocities=False the output lacks the base velocities (only energies need them)."""
+    velocities=False the output lacks the base velocities (only energies need them).
+    base: None uses the model's own base motion (engine.base_motion.resolve_base)."""
+    base = resolve_base(model, base)
     q, qd, qdd = check_motion(model, q, qd, qdd)
     t = np.asarray(t, dtype=float)
     n_total = q.shape[0]
@@ -128,7 +130,8 @@ def evaluate_chunks(model: Model, t, q, qd, qdd, base: BaseMotion | None = None,
 def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *,
                   chunk: int = DEFAULT_CHUNK, jacobian=False):
     """Yield (slice, {name: array}) chunk by chunk over the trajectory t (N,), q, qd, qdd
-    (N, n_active)."""
+    (N, n_active); base: None uses the model's own base motion."""
+    base = resolve_base(model, base)
     q, qd, qdd = check_motion(model, q, qd, qdd)
     t = np.asarray(t, dtype=float)
     for sl, out, effort, motor in evaluate_chunks(model, t, q, qd, qdd, base, chunk=chunk):
@@ -190,7 +193,10 @@ def labels(model: Model) -> dict:
 
 def evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *,
              chunk: int = DEFAULT_CHUNK, jacobian=False) -> Result:
-    """All results of a trajectory in memory (see iter_evaluate for long ones)."""
+    """All results of a trajectory in memory (see iter_evaluate for long ones). base: None
+    uses the model's own base motion (from its robot description); a base given replaces it
+    with an OverrideWarning."""
+    base = resolve_base(model, base)
     n = len(np.asarray(t))
     shapes = result_shapes(model, jacobian=jacobian)
     arrays = {k: np.empty((n, *s)) for k, s in shapes.items()}

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import AssemblyError, ConditioningWarning, SingularityError
-from .model import Model, ModuleInfo
+from .model import REVOLUTE, Model, ModuleInfo
 from .planar_closure import closure_kernel
 from .smallmat import condition_1norm, matmul, matvec
 
@@ -169,6 +169,17 @@ def _continuation(kernel, info, qa, times, warm):
     return guess, iters
 
 
+def _unwrap_passive(model: Model, info: ModuleInfo, qp, warm) -> None:
+    """Make the revolute passive angles qp (n, m) continuous along the samples, in place:
+    unwrapped from the first sample, or from the previous chunk's last sample `warm` (m,).
+    A turn of 2π leaves every pose, and so every load, as it was."""
+    rev = np.array([model.kind[model.coord_body[c]] == REVOLUTE for c in info.passive])
+    if not rev.any():
+        return
+    start = qp[:1, rev] if warm is None else np.asarray(warm, float).reshape(1, -1)[:, rev]
+    qp[:, rev] = np.unwrap(np.concatenate([start, qp[:, rev]]), axis=0)[1:]
+
+
 def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=None,
                  strict=True) -> ModuleClosure:
     """Solve one closed-chain module; qa, qda, qdda (k, n) its active motion. strict=False
@@ -184,6 +195,7 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
     else:
         guess, iters = _continuation(kernel, info, qa_n, times, warm)
     q_mod, res, jac, it, closed = _newton(kernel, info, qa_n, guess, times, strict=strict)
+    _unwrap_passive(model, info, q_mod[:, k:], warm)
     qp = q_mod[:, k:]
     Jp = jac[:, k:]
     Jp_inv, _ = kernel.inverse(Jp)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .base_motion import BaseMotion
 from .errors import AssemblyError, ModelError
 from .rotations import euler_xyz
 from .structure import Body, Frame, Joint, ModuleStructure
@@ -128,6 +129,8 @@ class Model:
     tool_force: np.ndarray      # (3,) applied to the tool, tool frame [N]
     tool_moment: np.ndarray     # (3,) about the tool point, tool frame [N m]
     payload_body: int           # -1 when there is no payload body
+    base_motion: BaseMotion | None = None   # the base's own motion, None: a still base
+
 
     @property
     def n_bodies(self) -> int:
@@ -155,13 +158,16 @@ def _frame_on_body(module_bodies, frame: Frame, input_body, input_pos, input_rot
 
 def assemble(structures, connections=None, *, base: Placement = Placement(),
              tool: Placement = Placement(), payload: Payload | None = None,
-             gravity=(0.0, 0.0, -9.81), actuators=None) -> Model:
+             gravity=(0.0, 0.0, -9.81), actuators=None,
+             base_motion: BaseMotion | None = None) -> Model:
     """Chain module structures into a model.
 
     connections: one X-Y-Z Euler triple [rad] per boundary (len(structures) - 1 of them), the
     rotation R_Ok_Ik+1 from module k's output frame to module k+1's input frame (seed eq. 1).
     base: the first module's input frame in the world W. tool: the tool frame in the last
-    module's output frame. actuators: one `Actuator` per active joint, or None.
+    module's output frame. actuators: one `Actuator` per active joint, or None. base_motion:
+    the base's motion every computation on the model uses unless given another (None or a
+    still one: the base stands still).
     """
     structures = list(structures)
     if not structures:
@@ -280,4 +286,5 @@ def assemble(structures, connections=None, *, base: Placement = Placement(),
         tool_rotation=frozen(tool_rot_on_body),
         tool_force=frozen(np.asarray(payload.force, dtype=float)),
         tool_moment=frozen(np.asarray(payload.moment, dtype=float)),
-        payload_body=payload_body)
+        payload_body=payload_body,
+        base_motion=None if base_motion is None or base_motion.is_still else base_motion)

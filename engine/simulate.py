@@ -18,7 +18,7 @@ from scipy.integrate import solve_ivp
 
 from . import loops
 from .actuator_space import bias_forces, mass_matrix
-from .base_motion import BaseMotion
+from .base_motion import BaseMotion, resolve_base
 from .dynamics import evaluate_chunk
 from .errors import MBMAPError
 from .model import Model
@@ -31,7 +31,7 @@ class ActiveDynamics:
     the last loop solution to warm-start the next evaluation."""
 
     def __init__(self, model: Model, base: BaseMotion | None = None):
-        self.model, self.base = model, base
+        self.model, self.base = model, resolve_base(model, base)
         acts = model.actuators
         G = np.array([a.gear_ratio for a in acts])
         self.rotor = G * G * np.array([a.rotor_inertia for a in acts])
@@ -187,6 +187,7 @@ def simulate(model: Model, duration: float, q0, qd0=None, *, effort=None,
              rtol: float = 1e-8, atol: float = 1e-10, max_step: float = np.inf) -> Simulation:
     """Integrate from (q0, qd0) (n_a,) for `duration` [s]; output sampled at `rate` [Hz]."""
     k = model.n_active
+    base = resolve_base(model, base)
     if base is not None and any(np.ndim(getattr(base, f)) > 1 for f in ("omega", "omega_dot", "accel", "velocity")):
         raise MBMAPError("forward dynamics takes a constant base motion (sampled base motion "
                          "is for inverse dynamics along a trajectory)")

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import measures
+from .base_motion import resolve_base
 from .dynamics import DEFAULT_CHUNK, inverse_dynamics
 from .evaluate import evaluate_chunks
 from .kinematics import active_jacobian, body_poses, tree_jacobian
@@ -118,6 +119,7 @@ def trajectory_sizing(model: Model, t, q, qd, qdd, base=None, *, chunk=DEFAULT_C
     `manipulability`, also `min_manipulability` [m³] (the smallest translational
     manipulability along the trajectory, engine.measures) and its `_time`, from the same
     loop solutions."""
+    base = resolve_base(model, base)
     acc = SizingAccumulator()
     t = np.asarray(t, dtype=float)
     qd = np.asarray(qd, dtype=float)

@@ -3,9 +3,10 @@
 it and register through the `mbmap.modules` entry-point group, as the built-ins do."""
 from __future__ import annotations
 
+import warnings
 from typing import ClassVar
 
-from mbmap.engine.errors import ModelError
+from mbmap.engine.errors import ModelError, PhysicsWarning
 from mbmap.engine.structure import Body, ModuleStructure
 
 from .schema import Parameter, body_mass_properties
@@ -65,14 +66,26 @@ class ModuleType:
                                      f"'{upper}' ({values[upper]:g})")
 
     @classmethod
-    def build(cls, values: dict | None = None, name: str | None = None) -> ModuleStructure:
-        """Validate `values` and build the structure of one module instance called `name`."""
+    def build(cls, values: dict | None = None, name: str | None = None, *,
+              stacklevel: int = 2) -> ModuleStructure:
+        """Validate `values` and build the structure of one module instance called `name`.
+        Errors and PhysicsWarnings name the instance and its type; a warning points
+        `stacklevel` frames up from this call (2: the caller of build)."""
         name = name or cls.name
         full = cls.validate(values, f"module '{name}' ({cls.name})")
-        try:
-            return cls.structure(full, name)
-        except ModelError as exc:
-            raise ModelError(f"module '{name}' ({cls.name}): {exc}") from None
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", PhysicsWarning)
+            try:
+                structure = cls.structure(full, name)
+            except ModelError as exc:
+                raise ModelError(f"module '{name}' ({cls.name}): {exc}") from None
+        for w in caught:
+            if issubclass(w.category, PhysicsWarning):
+                warnings.warn(f"module '{name}' ({cls.name}): {w.message}", PhysicsWarning,
+                              stacklevel=stacklevel)
+            else:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        return structure
 
     @classmethod
     def structure(cls, values: dict, name: str) -> ModuleStructure:

@@ -31,7 +31,8 @@ class RobotSpec:
     """What a designer edits. Angles rad, lengths m. `connections[k]` is the X-Y-Z Euler triple
     from module k's output frame to module k+1's input frame. `actuators` is None (pure rigid
     body) or one `Actuator` per active joint. `base_motion` is the base's constant motion
-    (a trajectory may carry a sampled one instead)."""
+    (a trajectory may carry a sampled one instead). `build()` hands base motion, payload,
+    tool wrench and gravity to the model, so every computation on it uses them."""
 
     modules: tuple
     connections: tuple = ()
@@ -66,9 +67,13 @@ class RobotSpec:
     def instance_names(self) -> list[str]:
         return [f"{k + 1}_{m.type}" for k, m in enumerate(self.modules)]
 
-    def structures(self) -> list:
-        return [lookup(m.type).build(m.params, label)
-                for m, label in zip(self.modules, self.instance_names())]
+    def structures(self, *, stacklevel: int = 2) -> list:
+        """Every module's structure; a PhysicsWarning names the module instance and points
+        `stacklevel` frames up (2: the caller of structures)."""
+        out = []
+        for m, label in zip(self.modules, self.instance_names()):
+            out.append(lookup(m.type).build(m.params, label, stacklevel=stacklevel + 1))
+        return out
 
     def build(self) -> Model:
         """Validate every module and assemble the engine model (ModelError/AssemblyError)."""
@@ -79,8 +84,9 @@ class RobotSpec:
             v = getattr(self.payload, name)
             if not math.isfinite(v) or v < 0:
                 raise ModelError(f"payload {name}: must be a finite number >= 0, got {v}")
-        return assemble(self.structures(), self.connections, base=self.base, tool=self.tool,
-                        payload=self.payload, gravity=self.gravity, actuators=self.actuators)
+        return assemble(self.structures(stacklevel=3), self.connections, base=self.base, tool=self.tool,
+                        payload=self.payload, gravity=self.gravity, actuators=self.actuators,
+                        base_motion=self.base_motion)
 
     # Edits (each returns a new description)
     def with_param(self, index: int, name: str, value: float) -> "RobotSpec":

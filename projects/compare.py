@@ -78,8 +78,7 @@ def evaluate_candidate(spec, label: str, task=None, *, effort_limits=None) -> di
             raise MBMAPError(f"candidate {label}: the joint-space task has {task.n_joints} "
                              f"joints but the robot has {model.n_active} active joints")
         traj = task.generate(model, "task")
-    base = None if spec.base_motion.is_still else spec.base_motion
-    res = evaluate(model, traj.t, traj.q, traj.qd, traj.qdd, base)
+    res = evaluate(model, traj.t, traj.q, traj.qd, traj.qdd)
     figures = sizing_figures(res, effort_limits=effort_limits)
     row = {"label": label, "robot": spec.name, "n_active": model.n_active}
     for key, _ in FIGURES:

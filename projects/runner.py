@@ -57,7 +57,6 @@ def run_project(project_path, names=None, progress=None, cancel=None, *, jacobia
         raise
     except MBMAPError as exc:
         raise type(exc)(f"{path}: {exc}") from None
-    base = None if project.robot.base_motion.is_still else project.robot.base_motion
     total = sum(t.n_samples for t in trajs.values())
     done = 0
     infos = {}
@@ -71,7 +70,7 @@ def run_project(project_path, names=None, progress=None, cancel=None, *, jacobia
                                            fingerprint=project.fingerprint(n), jacobian=jacobian)
                 try:
                     for sl, arrays in iter_evaluate(model, traj.t, traj.q, traj.qd, traj.qdd,
-                                                    base, chunk=chunk, jacobian=jacobian):
+                                                    chunk=chunk, jacobian=jacobian):
                         w.write(sl, arrays)
                         done += sl.stop - sl.start
                         if progress is not None:

@@ -36,9 +36,8 @@ def simulate_into_project(path, name: str, duration: float, *, track: str | None
         ref = trajectory_reference(ref_traj.t, ref_traj.q, ref_traj.qd, ref_traj.qdd)
         k = np.ones(model.n_active)
         effort = computed_torque_controller(dyn, ref, bandwidth ** 2 * k, 2 * bandwidth * k)
-    base = None if project.robot.base_motion.is_still else project.robot.base_motion
     sim = simulate(model, duration, q0, ref_traj.qd[0] if track else None, effort=effort,
-                   base=base, rate=rate, rtol=1e-7, atol=1e-9)
+                   rate=rate, rtol=1e-7, atol=1e-9)
     project.add_trajectory(name, TrajectorySpec("samples", {"t": sim.t, "q": sim.q, "qd": sim.qd,
                                                             "qdd": sim.qdd}))
     save_project(project, path)

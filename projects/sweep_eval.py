@@ -104,11 +104,10 @@ def _figures(defn: SweepDefinition, index: int) -> dict:
         if lim is not None and len(lim) != model.n_active:
             raise MBMAPError(f"{key} has {len(lim)} values but the candidate has "
                              f"{model.n_active} active joints")
-    base = None if robot.base_motion.is_still else robot.base_motion
     trajs = _task_trajectories(defn, model, f"#{index}")
     per, manip = [], []
     for traj in trajs.values():
-        fig = trajectory_sizing(model, traj.t, traj.q, traj.qd, traj.qdd, base,
+        fig = trajectory_sizing(model, traj.t, traj.q, traj.qd, traj.qdd,
                                 effort_limits=defn.effort_limits, speed_limits=defn.speed_limits,
                                 manipulability="min_manipulability" in defn.figures)
         per.append((fig, traj.n_samples))
@@ -141,9 +140,8 @@ def full_results(defn: SweepDefinition, index: int):
     every task trajectory, for the best candidates a sweep keeps."""
     robot = defn.candidate(index).robot
     model = robot.build()
-    base = None if robot.base_motion.is_still else robot.base_motion
     trajs = _task_trajectories(defn, model, f"#{index}")
-    return robot, {n: evaluate(model, t.t, t.q, t.qd, t.qdd, base) for n, t in trajs.items()}, model
+    return robot, {n: evaluate(model, t.t, t.q, t.qd, t.qdd) for n, t in trajs.items()}, model
 
 
 @lru_cache(maxsize=4)

@@ -58,9 +58,17 @@ def base_motion(t, rng, *, vertical_spin_only=True):
     return BaseMotion(omega=omega, omega_dot=omega_dot, accel=accel, velocity=v)
 
 
+def physical_inertia(rng, low, high):
+    """A random inertia (3, 3) [kg m²] a real body can have: principal moments s_j + s_k from
+    second moments s (3,) drawn in [low, high), so they meet the triangle inequality, turned
+    by a random rotation."""
+    R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    s = rng.uniform(low, high, 3)
+    return R @ np.diag(s.sum() - s) @ R.T
+
+
 def payload(rng, *, wrench=True):
-    A = rng.normal(size=(3, 3)) * 0.02
     return Payload(mass=rng.uniform(0.5, 3.0), com=tuple(rng.uniform(-0.05, 0.05, 3)),
-                   inertia=tuple(map(tuple, A @ A.T + 1e-4 * np.eye(3))),
+                   inertia=tuple(map(tuple, physical_inertia(rng, 5e-5, 1e-3))),
                    force=tuple(rng.normal(size=3) * 5 if wrench else np.zeros(3)),
                    moment=tuple(rng.normal(size=3) if wrench else np.zeros(3)))

@@ -15,6 +15,7 @@ from mbmap.engine.evaluate import evaluate  # noqa: E402
 from mbmap.engine.actuator_space import mass_matrix  # noqa: E402
 from mbmap.engine.model import Payload, Placement  # noqa: E402
 from mbmap.module_library import ModuleSpec, RobotSpec, lookup  # noqa: E402
+from tests.engine.robots import physical_inertia  # noqa: E402
 from tests.pinocchio_models import closed_route, to_pinocchio  # noqa: E402
 
 SERIAL = ["constant_link", "prismatic", "base_revolute", "elbow_revolute", "knuckle", "wrist"]
@@ -39,8 +40,7 @@ def random_params(name, rng, spread=0.3):
         out[f"{b}_mass"] = rng.uniform(0.2, 5.0)
         for a in "xyz":
             out[f"{b}_com_{a}"] = rng.uniform(-0.1, 0.1)
-        R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
-        I = R @ np.diag(rng.uniform(0.01, 0.05, 3)) @ R.T
+        I = physical_inertia(rng, 0.005, 0.025)
         for key, (i, j) in (("ixx", (0, 0)), ("iyy", (1, 1)), ("izz", (2, 2)),
                             ("ixy", (0, 1)), ("ixz", (0, 2)), ("iyz", (1, 2))):
             out[f"{b}_{key}"] = float(I[i, j])
@@ -54,12 +54,11 @@ def random_serial_robot(seed):
         names.append("wrist")
     modules = tuple(ModuleSpec(n, random_params(n, rng)) for n in names)
     conns = tuple(tuple(rng.uniform(-np.pi, np.pi, 3)) for _ in range(len(names) - 1))
-    A = rng.normal(size=(3, 3)) * 0.03
     return RobotSpec(modules, conns,
                      base=Placement(tuple(rng.uniform(-0.5, 0.5, 3)), tuple(rng.uniform(-1, 1, 3))),
                      tool=Placement(tuple(rng.uniform(-0.1, 0.1, 3)), tuple(rng.uniform(-1, 1, 3))),
                      payload=Payload(mass=rng.uniform(0, 4), com=tuple(rng.uniform(-0.1, 0.1, 3)),
-                                     inertia=tuple(map(tuple, A @ A.T))),
+                                     inertia=tuple(map(tuple, physical_inertia(rng, 1e-4, 2e-3)))),
                      gravity=tuple(rng.normal(size=3) * 5))
 
 

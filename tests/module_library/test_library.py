@@ -183,3 +183,17 @@ def test_t3_776_example():
     spec = t3_776()
     assert [lookup(m.type).number for m in spec.modules] == [2, 8, 5]
     assert math.isclose(spec.build().n_active, 6)
+
+
+def test_physics_warning_names_the_instance_and_points_at_the_caller():
+    spec = RobotSpec((ModuleSpec("base_revolute"),
+                      ModuleSpec("seven_bar", {"coupler1_ixx": 0.0, "coupler1_iyy": 0.35,
+                                               "coupler1_izz": 0.0})))
+    for make in (spec.build, spec.structures, lambda: lookup("seven_bar").build(
+            spec.modules[1].params, "2_seven_bar")):
+        with pytest.warns(PhysicsWarning) as caught:
+            make()
+        (w,) = caught
+        assert "module '2_seven_bar' (seven_bar)" in str(w.message)
+        assert "body 'coupler DE'" in str(w.message)
+        assert w.filename == __file__
