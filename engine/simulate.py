@@ -11,19 +11,23 @@ interpolated, or a callable effort(t, q, qd) -> (n_a,) — e.g. `pd_controller` 
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy.integrate import DOP853, LSODA, RK23, RK45, BDF, Radau
 
 from . import loops
 from .actuator_space import bias_forces, mass_matrix
 from .base_motion import BaseMotion, resolve_base
 from .dynamics import evaluate_chunk
-from .errors import MBMAPError
+from .errors import AssemblyError, ConditioningWarning, MBMAPError
 from .model import Model
 
 COULOMB_SMOOTHING = 1e-3   # rad/s (or m/s)
+SINGULAR_STOP = 1e6        # passive-Jacobian condition number at which a simulation stops
+METHODS = {"RK45": RK45, "RK23": RK23, "DOP853": DOP853, "Radau": Radau, "BDF": BDF,
+           "LSODA": LSODA}
 
 
 class ActiveDynamics:
@@ -41,6 +45,7 @@ class ActiveDynamics:
                                            else a.coulomb_negative for a in acts])
         self.warm = None
         self.last_residual = 0.0
+        self.last_condition = (1.0, "")      # (largest passive-Jacobian condition, module)
 
     def terms(self, q, qd):
         """(M (k, k), h (k,)) at one state: M qdd + h = effort. One batched evaluation of k + 2
@@ -56,6 +61,8 @@ class ActiveDynamics:
         if closure is not None:
             self.warm = closure.last
             self.last_residual = float(max(mc.residual.max() for mc in closure.modules))
+            worst = max(closure.modules, key=lambda mc: mc.condition.max())
+            self.last_condition = (float(worst.condition.max()), worst.name)
         tau = out["tau"]
         M = (tau[:k] - tau[k + 1]).T + np.diag(self.rotor)
         return M, tau[k] + self.friction(qd)
@@ -148,7 +155,9 @@ def trajectory_reference(t, q, qd, qdd):
 
 @dataclass
 class Simulation:
-    """t (M,); q, qd, qdd, effort (M, n_a); closure_residual (M,) [m]."""
+    """t (M,) [s]; q, qd, qdd, effort (M, n_a); closure_residual (M,) [m]. `stop_reason` is
+    "" when the whole duration was simulated, else the event that ended it, with its time in
+    seconds; t[-1] is then the time of the event."""
 
     t: np.ndarray
     q: np.ndarray
@@ -157,6 +166,12 @@ class Simulation:
     effort: np.ndarray
     closure_residual: np.ndarray
     n_evaluations: int
+    stop_reason: str = ""
+
+    @property
+    def simulated(self) -> float:
+        """The simulated time [s]."""
+        return float(self.t[-1])
 
 
 def _effort_function(model, effort):
@@ -182,10 +197,48 @@ def _effort_function(model, effort):
     return (lambda t, q, qd: const), (lambda t, q, qd: np.broadcast_to(const, q.shape).copy())
 
 
+def _limit_crossing(dense, t_old, t_new, value, j, limit) -> float:
+    """The time in [t_old, t_new] where joint j's position, dense(t)[j], reaches `limit`
+    (it is inside at t_old and beyond at t_new)."""
+    inside = np.sign(value(dense(t_old)[j], limit))
+    lo, hi = t_old, t_new
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if np.sign(value(dense(mid)[j], limit)) == inside:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+def _limit_event(model, dense, t_old, t_new, x_new):
+    """(time, reason) of the first active joint to pass a position limit during the step,
+    or None."""
+    k = model.n_active
+    q = x_new[:k]
+    hits = []
+    for j in range(k):
+        for limit, beyond, side in ((model.coord_upper[j], q[j] > model.coord_upper[j], "upper"),
+                                    (model.coord_lower[j], q[j] < model.coord_lower[j], "lower")):
+            if beyond:
+                t_hit = _limit_crossing(dense, t_old, t_new, lambda a, b: a - b, j, limit)
+                hits.append((t_hit, f"joint '{model.active_names[j]}' reached its {side} limit "
+                                    f"{limit:.6g} at t = {t_hit:.6g} s"))
+    return min(hits) if hits else None
+
+
 def simulate(model: Model, duration: float, q0, qd0=None, *, effort=None,
              base: BaseMotion | None = None, rate: float = 1000.0, method: str = "RK45",
-             rtol: float = 1e-8, atol: float = 1e-10, max_step: float = np.inf) -> Simulation:
-    """Integrate from (q0, qd0) (n_a,) for `duration` [s]; output sampled at `rate` [Hz]."""
+             rtol: float = 1e-8, atol: float = 1e-10, max_step: float = np.inf,
+             progress=None) -> Simulation:
+    """Integrate from (q0, qd0) (n_a,) for `duration` [s]; output sampled at `rate` [Hz].
+
+    Stops early at an event, keeping the motion up to it: an active joint reaching a position
+    limit (located within the step), or a closed loop reaching a near-singular pose (passive-
+    Jacobian condition number above SINGULAR_STOP, or a loop that cannot close); the
+    Simulation's `stop_reason` names the event, the module or joint and the time [s]. A loop
+    passing close to a singular pose warns once per run (ConditioningWarning, with the time).
+    progress(t, duration) [s] is called after every integrator step."""
     k = model.n_active
     base = resolve_base(model, base)
     if base is not None and any(np.ndim(getattr(base, f)) > 1 for f in ("omega", "omega_dot", "accel", "velocity")):
@@ -195,27 +248,76 @@ def simulate(model: Model, duration: float, q0, qd0=None, *, effort=None,
     qd0 = np.zeros(k) if qd0 is None else np.asarray(qd0, float).reshape(k)
     if not (np.isfinite(duration) and duration > 0):
         raise MBMAPError(f"simulation duration must be > 0, got {duration}")
+    if method not in METHODS:
+        raise MBMAPError(f"unknown integration method {method!r} (known: {', '.join(METHODS)})")
     dyn = ActiveDynamics(model, base)
     tau_of, tau_batch = _effort_function(model, effort)
     count = [0]
+    near = []           # (t, condition, module) of the first near-singular evaluation
 
     def rhs(t, x):
         q, qd = x[:k], x[k:]
         M, h = dyn.terms(q, qd)
         count[0] += 1
+        if not near and dyn.last_condition[0] > loops.COND_WARN:
+            near.append((t, *dyn.last_condition))
         return np.concatenate([qd, np.linalg.solve(M, tau_of(t, q, qd) - h)])
 
-    t_out = np.linspace(0.0, duration, int(round(duration * rate)) + 1)
-    sol = solve_ivp(rhs, (0.0, duration), np.concatenate([q0, qd0]), method=method,
-                    t_eval=t_out, rtol=rtol, atol=atol, max_step=max_step)
-    if not sol.success:
-        raise MBMAPError(f"forward dynamics stopped at t = {sol.t[-1]:.6g} s: {sol.message}")
-    q, qd = np.ascontiguousarray(sol.y[:k].T), np.ascontiguousarray(sol.y[k:].T)
+    t_grid = np.linspace(0.0, duration, int(round(duration * rate)) + 1)
+    ts, xs = [0.0], [np.concatenate([q0, qd0])]
+    reason = ""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConditioningWarning)     # reported once, below
+        solver = METHODS[method](rhs, 0.0, xs[0], duration, rtol=rtol, atol=atol,
+                                 max_step=max_step)
+        while solver.status == "running":
+            t_old, x_old = solver.t, solver.y.copy()
+            dyn.last_condition = (1.0, "")
+            try:
+                message = solver.step()
+            except AssemblyError as exc:          # a loop that cannot close, or singular
+                reason = f"stopped at t = {t_old:.6g} s: {exc}"
+                break
+            if solver.status == "failed":
+                raise MBMAPError(f"forward dynamics stopped at t = {solver.t:.6g} s: {message}")
+            dense = solver.dense_output()
+            t_end = solver.t
+            hit = _limit_event(model, dense, t_old, solver.t, solver.y)
+            cond, module = dyn.last_condition
+            if hit is not None:
+                t_end, reason = hit
+            elif cond > SINGULAR_STOP:
+                t_end = t_old
+                reason = (f"module '{module}' reached a near-singular pose (passive-Jacobian "
+                          f"condition number {cond:.4g} > {SINGULAR_STOP:.0e}) after "
+                          f"t = {t_old:.6g} s")
+                near = []                        # the reason says it; no warning besides
+            inside = t_grid[(t_grid > ts[-1]) & (t_grid <= t_end)]
+            ts += list(inside)
+            xs += [dense(ti) for ti in inside]
+            if reason:
+                break
+            if progress is not None:
+                progress(solver.t, duration)
+    if reason:
+        if t_end - ts[-1] > 1e-9 * duration:      # the event's own time as the last sample
+            ts.append(t_end)
+            xs.append(x_old if t_end == t_old else dense(t_end))
+    elif progress is not None:
+        progress(duration, duration)
+    if near:
+        t_near, cond, module = near[0]
+        warnings.warn(f"module '{module}': close to a singular pose during the simulation "
+                      f"(condition number {cond:.3g} at t = {t_near:.6g} s); results there "
+                      "are sensitive", ConditioningWarning, stacklevel=2)
+    t_out = np.array(ts)
+    x = np.array(xs)
+    q, qd = np.ascontiguousarray(x[:, :k]), np.ascontiguousarray(x[:, k:])
     eff = tau_batch(t_out, q, qd)
     M, h = dyn.batch_terms(q, qd)
     qdd = np.linalg.solve(M, (eff - h)[:, :, None])[:, :, 0]
     res = np.zeros(len(t_out))
     if model.has_loops:
-        closure = loops.solve_all(model, q.T, qd.T, qdd.T, times=t_out)
+        closure = loops.solve_all(model, q.T, qd.T, qdd.T, times=t_out, strict=False)
         res = np.max([mc.residual for mc in closure.modules], axis=0)
-    return Simulation(t_out, q, qd, qdd, eff, res, count[0])
+    return Simulation(t_out, q, qd, qdd, eff, res, count[0], reason)

@@ -103,9 +103,13 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="forward dynamics: free motion, or a computed-torque "
                        "controller tracking a trajectory; stored as a trajectory with its results")
     s.add_argument("project", metavar="PROJECT")
-    s.add_argument("--duration", type=float, default=2.0, metavar="S")
-    s.add_argument("--track", metavar="TRAJECTORY", help="follow this trajectory (default: "
-                   "free motion from its first pose)")
+    s.add_argument("--duration", type=float, default=2.0, metavar="S",
+                   help="simulated time [s] (default: 2); the run stops earlier at a joint "
+                   "limit or a loop's near-singular pose, keeping what was simulated")
+    s.add_argument("--track", metavar="TRAJECTORY", help="follow this trajectory with a "
+                   "computed-torque controller (default, without --track: free motion under "
+                   "gravity, no efforts, from the default trajectory's first pose at rest)")
+    s.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
     s.add_argument("--name", default="simulation", help="the stored trajectory's name")
     s.set_defaults(func=_cmd_simulate)
 
@@ -333,11 +337,22 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
+    from .progress import ProgressBar
     from .simulation import simulate_into_project
-    sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track)
-    print(f"{args.project}: simulated {args.duration:g} s ({sim.n_evaluations} dynamics "
-          f"evaluations, closure residual ≤ {sim.closure_residual.max():.2g} m) into trajectory "
-          f"'{args.name}' with its results")
+    bar = ProgressBar(sys.stderr, enabled=False if args.quiet else None, label="simulating ")
+
+    def sim_progress(t, duration):
+        bar(int(round(1000 * t)), int(round(1000 * duration)))     # in ms
+    try:
+        sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track,
+                                       sim_progress=sim_progress)
+    finally:
+        bar.close()
+    print(f"{args.project}: simulated {sim.simulated:.6g} s of {args.duration:g} s "
+          f"({sim.n_evaluations} dynamics evaluations, closure residual ≤ "
+          f"{sim.closure_residual.max():.2g} m) into trajectory '{args.name}' with its results")
+    if sim.stop_reason:
+        print(f"{args.project}: the simulation stopped early: {sim.stop_reason}")
     return EXIT_OK
 
 

@@ -164,8 +164,12 @@ class ResultWriter:
                 d[sl] = a
         h5sizing.gather(self.sizing, arrays)
 
-    def finish(self, seconds: float = 0.0) -> ResultInfo:
+    def finish(self, seconds: float = 0.0, note: str = "") -> ResultInfo:
+        """Mark the result complete; `note` (e.g. why a simulation stopped) is kept as the
+        group's "note" attribute."""
         h5sizing.write(self.group, self.sizing)
+        if note:
+            self.group.attrs["note"] = note
         self.group.attrs["seconds"] = float(seconds)
         self.group.attrs["complete"] = 1
         return ResultInfo(self.group.name.rsplit("/", 1)[-1], self.group.attrs["fingerprint"],

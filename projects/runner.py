@@ -27,12 +27,13 @@ class _Cancelled(Exception):
 
 
 def run_project(project_path, names=None, progress=None, cancel=None, *, jacobian=False,
-                chunk=DEFAULT_CHUNK) -> dict | None:
+                chunk=DEFAULT_CHUNK, notes=None) -> dict | None:
     """Compute the trajectories `names` (default: all) of the project file `project_path`.
 
     progress(done, total): called after every chunk, in samples summed over all trajectories.
     cancel() -> bool: polled between chunks; True abandons the run (the file is left as it was)
     and the call returns None. Otherwise returns name -> ResultInfo of the new results.
+    notes: name -> text stored with that result (its "note" attribute).
     Errors: ProjectFileError (file), ModelError/AssemblyError (robot, loop closure, naming the
     module and sample time), TrajectoryError (limits, naming the joint and time); every error
     is prefixed with the project file's path.
@@ -81,17 +82,19 @@ def run_project(project_path, names=None, progress=None, cancel=None, *, jacobia
                     raise
                 except MBMAPError as exc:
                     raise type(exc)(f"{path}: trajectory {n!r}: {exc}") from None
-                infos[n] = w.finish(time.perf_counter() - t0)
+                infos[n] = w.finish(time.perf_counter() - t0, (notes or {}).get(n, ""))
                 del traj
     except _Cancelled:
         return None
     return infos
 
 
-def run_trajectory(project_path, name, progress=None, cancel=None, *, jacobian=False):
+def run_trajectory(project_path, name, progress=None, cancel=None, *, jacobian=False,
+                   note: str = ""):
     """Compute trajectory `name` of the project file (see run_project); returns its ResultInfo,
     or None when cancelled."""
-    out = run_project(project_path, [name], progress, cancel, jacobian=jacobian)
+    out = run_project(project_path, [name], progress, cancel, jacobian=jacobian,
+                      notes={name: note} if note else None)
     return None if out is None else out[name]
 
 
