@@ -10,7 +10,7 @@ import re
 import threading
 import time
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
@@ -112,12 +112,16 @@ def _run(out, snapshot, preview, progress, cancel, chunk):
                                     f"but the robot has {model.n_active} active joints"))
         return
     idx = bridge.preview_indices(traj.n_samples) if preview else None
-    base = bridge.base_motion_at(getattr(snapshot.robot, "base_motion", None), traj.n_samples, idx)
+    # the trajectory's sampled base motion, else the robot's, passed in explicitly
+    own = getattr(snapshot.trajectory, "base_motion", lambda: None)()
+    base = bridge.base_motion_at(own or getattr(snapshot.robot, "base_motion", None),
+                                 traj.n_samples, idx)
     if idx is not None:
         traj = bridge.preview(traj)
     out.trajectory = traj
     chunk = chunk or (2048 if preview else None)     # a preview is one vectorised chunk
-    out.result = evaluate_with_progress(model, traj, base, progress, cancel, chunk, out.problems)
+    out.result = evaluate_with_progress(replace(model, base_motion=None), traj, base, progress,
+                                        cancel, chunk, out.problems)
 
 
 def evaluate_with_progress(model, traj, base=None, progress=None, cancel=None, chunk=None,

@@ -22,12 +22,12 @@ class Curve:
 AXIS = {"Actuator efforts": "effort", "Motor-side efforts": "motor",
         "Rigid-body efforts": "rigid", "Joint positions": "q", "Joint velocities": "qd",
         "Joint accelerations": "qdd", "Actuator power": "power", "Pin forces": "pin force",
-        "Interface forces": "interface F", "Interface moments": "interface M",
+        "Pin moments": "pin moment", "Interface forces": "interface F", "Interface moments": "interface M",
         "Closure residual": "residual", "Closure conditioning": "cond.", "Energy": "energy",
         "Tool position": "tool"}
 GROUPS = ("Actuator efforts", "Motor-side efforts", "Rigid-body efforts", "Joint positions",
           "Joint velocities", "Joint accelerations", "Actuator power", "Pin forces",
-          "Interface forces", "Interface moments", "Closure residual", "Closure conditioning",
+          "Pin moments", "Interface forces", "Interface moments", "Closure residual", "Closure conditioning",
           "Energy", "Tool position")
 DEFAULT_GROUPS = ("Actuator efforts", "Joint positions", "Actuator power", "Pin forces")
 
@@ -65,6 +65,13 @@ def curves(result) -> list[Curve]:
         for k, axis in enumerate("xz"):
             out.append(Curve(f"pin/{name}/{axis}", "Pin forces", f"{short_label(name)} {axis}", "N",
                              pf[:, k]))
+        if "pin_moment" in a:           # axis cuts: in the cut joint's frame
+            pm = a["pin_moment"][:, c]
+            out.append(Curve(f"pin_moment/{name}/|M|", "Pin moments", f"{short_label(name)} |M|",
+                             "N m", np.linalg.norm(pm, axis=1)))
+            for k, axis in enumerate("xy"):
+                out.append(Curve(f"pin_moment/{name}/{axis}", "Pin moments",
+                                 f"{short_label(name)} {axis}", "N m", pm[:, k]))
     for field, group, unit in (("interface_force", "Interface forces", "N"),
                                ("interface_moment", "Interface moments", "N m")):
         for m, name in enumerate(lab.get("modules", [])):
@@ -76,6 +83,9 @@ def curves(result) -> list[Curve]:
                                  unit, v[:, k]))
     out.append(Curve("closure_residual", "Closure residual", "largest residual", "mm",
                      a["closure_residual"] * 1000.0))
+    if "closure_residual_angle" in a:
+        out.append(Curve("closure_residual_angle", "Closure residual", "largest angular residual",
+                         "rad", a["closure_residual_angle"]))
     out.append(Curve("closure_condition", "Closure conditioning", "condition number", "",
                      a["closure_condition"]))
     for field, label in (("kinetic_energy", "kinetic"), ("potential_energy", "potential")):

@@ -15,9 +15,9 @@ CONDITION_WARN = 1e3     # passive-Jacobian condition number: near a singular po
 @dataclass
 class Summary:
     actuators: list = field(default_factory=list)   # (name, unit, peak, t, rms, peak P, t, rms P)
-    pins: list = field(default_factory=list)        # (name, peak |F| N, t)
+    pins: list = field(default_factory=list)        # (name, peak |F| or |M|, t, unit)
     interfaces: list = field(default_factory=list)  # (module, peak |F| N, t, peak |M| N m, t)
-    closure: tuple | None = None                    # (max residual m, t, max condition, t)
+    closure: tuple | None = None    # (max residual m, t, max condition, t, max angle rad, t)
     warnings: list = field(default_factory=list)
     duration: float = 0.0
     n_samples: int = 0
@@ -44,16 +44,22 @@ def summarize(result) -> Summary:
         s.actuators.append((name, units.effort_unit(result.joint_units[j]), pe, te, _rms(e),
                             pp, tp, _rms(p)))
     for c, name in enumerate(lab.get("cuts", [])):
-        mag = np.linalg.norm(a["pin_force"][:, c], axis=1)
-        s.pins.append((name, *_peak(mag, t)))
+        force = a["pin_force"][:, c]
+        moment = a["pin_moment"][:, c] if "pin_moment" in a else np.zeros_like(force)
+        if np.any(moment) and not np.any(force):        # an axis cut: a constraint moment
+            s.pins.append((name, *_peak(np.linalg.norm(moment, axis=1), t), "N m"))
+        else:
+            s.pins.append((name, *_peak(np.linalg.norm(force, axis=1), t), "N"))
     for m, name in enumerate(lab.get("modules", [])):
         f = np.linalg.norm(a["interface_force"][:, m], axis=1)
         n = np.linalg.norm(a["interface_moment"][:, m], axis=1)
         s.interfaces.append((name, *_peak(f, t), *_peak(n, t)))
     if lab.get("cuts"):
         res, cond = a["closure_residual"], a["closure_condition"]
-        i, k = int(np.argmax(res)), int(np.argmax(cond))
-        s.closure = (float(res[i]), float(t[i]), float(cond[k]), float(t[k]))
+        ang = a["closure_residual_angle"] if "closure_residual_angle" in a else np.zeros_like(res)
+        i, k, j = int(np.argmax(res)), int(np.argmax(cond)), int(np.argmax(ang))
+        s.closure = (float(res[i]), float(t[i]), float(cond[k]), float(t[k]), float(ang[j]),
+                     float(t[j]))
         if res[i] > RESIDUAL_WARN:
             s.warnings.append(f"loop closure residual reaches {res[i] * 1e3:.3g} mm at t = {t[i]:.3f} s "
                               f"(more than {RESIDUAL_WARN * 1e6:g} µm): results there are inexact")

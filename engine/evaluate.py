@@ -29,9 +29,14 @@ RESULT_FIELDS = {
     "q_passive": ("joint", "passive (linkage) joint positions"),
     "qd_passive": ("joint/s", "passive joint velocities"),
     "qdd_passive": ("joint/s^2", "passive joint accelerations"),
-    "pin_force": ("N", "cut-joint constraint force on side a from side b, (x, z) in the module "
-                       "input frame (axis cuts: constraint moment [N m])"),
-    "closure_residual": ("m", "largest loop-closure residual over the modules"),
+    "pin_force": ("N", "cut-joint force on side a from side b, (x, z) in the module input "
+                       "frame (zero for axis cuts)"),
+    "pin_moment": ("N m", "axis cut: constraint moment on side a from side b, (x, y) in the "
+                          "cut joint's frame, z along its axis (zero for planar cuts)"),
+    "closure_residual": ("m", "largest positional loop-closure residual (planar cuts) over the "
+                              "modules"),
+    "closure_residual_angle": ("rad", "largest angular loop-closure residual (axis cuts) over "
+                                      "the modules"),
     "closure_condition": ("", "largest passive-Jacobian condition number over the modules"),
     "interface_force": ("N", "force on each module from what it is mounted on, module input frame"),
     "interface_moment": ("N m", "moment on each module about its input frame origin, input frame"),
@@ -57,7 +62,8 @@ def result_shapes(model: Model, *, jacobian=False) -> dict:
     shapes = {"time": (), "q": (na,), "qd": (na,), "qdd": (na,), "effort": (na,),
               "effort_rigid": (na,), "effort_motor": (na,), "power": (na,),
               "q_passive": (npas,), "qd_passive": (npas,), "qdd_passive": (npas,),
-              "pin_force": (n_cut, 2), "closure_residual": (), "closure_condition": (),
+              "pin_force": (n_cut, 2), "pin_moment": (n_cut, 2), "closure_residual": (),
+              "closure_residual_angle": (), "closure_condition": (),
               "interface_force": (nm, 3), "interface_moment": (nm, 3),
               "joint_force": (nb, 3), "joint_moment": (nb, 3),
               "tool_position": (3,), "tool_rotation": (3, 3),
@@ -150,9 +156,11 @@ def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *
             "power": effort * qd[sl],
             "q_passive": q_tree[:, na:], "qd_passive": out["qd_tree"][:, na:],
             "qdd_passive": out["qdd_tree"][:, na:],
-            "pin_force": out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, 2),
-            "closure_residual": (np.max([mc.residual for mc in closure.modules], axis=0)
+            "pin_force": out["pin_force"], "pin_moment": out["pin_moment"],
+            "closure_residual": (np.max([mc.residual_point for mc in closure.modules], axis=0)
                                  if closure is not None else np.zeros(n)),
+            "closure_residual_angle": (np.max([mc.residual_axis for mc in closure.modules], axis=0)
+                                       if closure is not None else np.zeros(n)),
             "closure_condition": (np.max([mc.condition for mc in closure.modules], axis=0)
                                   if closure is not None else np.ones(n)),
             "interface_force": out["f_in"], "interface_moment": out["n_in"],

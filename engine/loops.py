@@ -61,6 +61,8 @@ class ModuleClosure:
     lam: np.ndarray | None = None
     valid: np.ndarray | None = None   # (n,) bool: the sample closed and is not singular
     trig: tuple | None = None
+    residual_point: np.ndarray | None = None  # (n,) max |Φ| of the planar cuts [m]
+    residual_axis: np.ndarray | None = None   # (n,) max |Φ| of the axis cuts [rad]
 
 
 @dataclass
@@ -216,9 +218,13 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
     bias = kernel.bias(q_mod, np.concatenate([qda, qd_p]).T)
     qdd_p = matvec(G, qdda)
     qdd_p -= matvec(Jp_inv, bias)
+    axis_rows = np.repeat([c.kind == "axis" for c in st.cuts], 2)
+    err = np.abs(res)
     return ModuleClosure(index, info.name, info.active, info.passive, qp.T.copy(), qd_p, qdd_p,
-                         G, Jp_inv, np.abs(res).max(axis=0), cond, max(iters, it), q_mod,
-                         valid=valid, trig=kernel.joint_trig(q_mod))
+                         G, Jp_inv, err.max(axis=0), cond, max(iters, it), q_mod,
+                         valid=valid, trig=kernel.joint_trig(q_mod),
+                         residual_point=err[~axis_rows].max(axis=0, initial=0.0),
+                         residual_axis=err[axis_rows].max(axis=0, initial=0.0))
 
 
 def solve_all(model: Model, qa, qda, qdda, *, times=None, warm=None, strict=True) -> Closure:
@@ -254,10 +260,26 @@ def cut_loads(closure: Closure, tau_tree: np.ndarray) -> None:
         mc.lam = np.einsum("jin,jn->ni", mc.Jp_inv, tau_tree[list(mc.passive)])
 
 
+def _cut_frame(point_a) -> np.ndarray:
+    """The cut joint's frame of an axis cut in its side-a body frame (3, 3): the body frame
+    turned by the smallest rotation taking z onto the cut axis `point_a` (unit)."""
+    z = np.array([0.0, 0.0, 1.0])
+    u = np.asarray(point_a, float) / np.linalg.norm(point_a)
+    k = np.cross(z, u)
+    s, c = np.linalg.norm(k), float(z @ u)
+    if s < 1e-12:
+        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]]) / s
+    return np.eye(3) + s * K + (1.0 - c) * K @ K
+
+
 def joint_reactions(model: Model, loads, motion, closure) -> dict:
     """Force and moment (n, nb, 3) on each body from its parent at the joint origin, in the
-    joint frame, with the cut forces of closed loops applied (true pin loads); and the cut
-    forces `pin_force` (n, 2 · cuts)."""
+    joint frame, with the cut forces of closed loops applied (true pin loads); the cut forces
+    `pin_force` (n, cuts, 2) [N] on side a from side b, (x, z) in the module input frame
+    (zero for axis cuts, which close orientation only); and the cut moments `pin_moment`
+    (n, cuts, 2) [N m] on side a from side b, (x, y) in the cut joint's frame (z along the
+    axis: see _cut_frame; zero for planar cuts)."""
     nb = model.n_bodies
     n = loads.tau.shape[1]
     f = np.zeros((n, nb, 3))
@@ -266,10 +288,12 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
         if loads.f[b] is not None:
             f[:, b] = loads.f[b].T
             m[:, b] = loads.n[b].T
-    out = {"joint_force": f, "joint_moment": m, "pin_force": np.zeros((n, 0))}
+    out = {"joint_force": f, "joint_moment": m, "pin_force": np.zeros((n, 0, 2)),
+           "pin_moment": np.zeros((n, 0, 2))}
     if closure is None:
         return out
     cut_loads(closure, loads.tau)
+    forces, moments = [], []
     for mc in closure.modules:
         info = model.modules[mc.module]
         st = info.structure
@@ -277,6 +301,14 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
         geo = kernel.reaction_geometry(mc.q)
         for c, cut in enumerate(st.cuts):
             lam_I = np.einsum("nij,ni->nj", geo.projectors[c], mc.lam[:, 2 * c:2 * c + 2])
+            if cut.kind == "planar":
+                forces.append(lam_I[:, [0, 2]])
+                moments.append(np.zeros((n, 2)))
+            else:       # the moment on side a, turned into the cut joint's frame
+                R_cut = geo.R[:, cut.body_a] @ _cut_frame(cut.point_a)
+                moment_I = np.cross(geo.R[:, cut.body_a] @ cut.point_a, lam_I)
+                forces.append(np.zeros((n, 2)))
+                moments.append(np.einsum("nji,nj->ni", R_cut, moment_I)[:, :2])
             for sign, body, local in ((1.0, cut.body_a, cut.point_a), (-1.0, cut.body_b, cut.point_b)):
                 for j in kernel.ch.ancestors[body]:
                     if cut.kind == "planar":
@@ -289,5 +321,6 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
                     g = info.bodies[j]
                     f[:, g] += np.einsum("nij,nj->ni", RT, df)
                     m[:, g] += np.einsum("nij,nj->ni", RT, dn)
-    out["pin_force"] = np.concatenate([mc.lam for mc in closure.modules], axis=1)
+    out["pin_force"] = np.stack(forces, axis=1)
+    out["pin_moment"] = np.stack(moments, axis=1)
     return out

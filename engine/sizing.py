@@ -39,8 +39,9 @@ class SizingAccumulator:
         self._peaks[name] = (peak, when)
 
     def update(self, t, effort, qd, pin_force, interface_force, interface_moment,
-               joint_force=None):
-        """joint_force (n, nb, 3), optional: every joint's reaction force (pins included)."""
+               joint_force=None, pin_moment=None):
+        """joint_force (n, nb, 3), optional: every joint's reaction force (pins included);
+        pin_moment (n, n_cut, 2), optional: the axis cuts' constraint moments."""
         t = np.asarray(t, float)
         if not len(t):
             return
@@ -51,6 +52,8 @@ class SizingAccumulator:
                  ("interface_moment", np.linalg.norm(interface_moment, axis=-1))]
         if joint_force is not None:
             parts.append(("joint_force", np.linalg.norm(joint_force, axis=-1)))
+        if pin_moment is not None:
+            parts.append(("pin_moment", np.linalg.norm(pin_moment, axis=-1)))
         for name, values in parts:
             self._peak(name, values, t)
         for name, values in (("effort", effort), ("power", power)):
@@ -68,7 +71,7 @@ class SizingAccumulator:
     def figures(self, *, effort_limits=None, speed_limits=None) -> dict:
         """Per actuator (n_a,): peak_effort, rms_effort, peak_speed, peak_power, rms_power,
         energy_drawn (∫ max(P, 0) dt) and energy_net (∫ P dt) [J]; per cut (n_cut,)
-        peak_pin_force; per module (n_mod,) peak_interface_force / _moment; each peak with a
+        peak_pin_force [N] and, when given, peak_pin_moment [N m]; per module (n_mod,) peak_interface_force / _moment; each peak with a
         `_time`; with joint forces, peak_joint_force per body (nb,): the load on every joint,
         linkage pins included; `flags`: every limit exceeded (joint index, kind, peak, limit,
         time)."""
@@ -76,7 +79,8 @@ class SizingAccumulator:
             raise MBMAPError("sizing figures need at least two samples")
         out = {}
         for name, key in (("effort", "peak_effort"), ("speed", "peak_speed"), ("power", "peak_power"),
-                          ("pin_force", "peak_pin_force"), ("interface_force", "peak_interface_force"),
+                          ("pin_force", "peak_pin_force"), ("pin_moment", "peak_pin_moment"),
+                          ("interface_force", "peak_interface_force"),
                           ("interface_moment", "peak_interface_moment"),
                           ("joint_force", "peak_joint_force")):
             if name in self._peaks:
@@ -107,7 +111,8 @@ def sizing_figures(result, *, effort_limits=None, speed_limits=None) -> dict:
     acc = SizingAccumulator()
     acc.update(*(result[k] for k in ("time", "effort", "qd", "pin_force", "interface_force",
                                      "interface_moment")),
-               joint_force=result["joint_force"] if "joint_force" in _keys(result) else None)
+               joint_force=result["joint_force"] if "joint_force" in _keys(result) else None,
+               pin_moment=result["pin_moment"] if "pin_moment" in _keys(result) else None)
     return acc.figures(effort_limits=effort_limits, speed_limits=speed_limits)
 
 
@@ -127,8 +132,9 @@ def trajectory_sizing(model: Model, t, q, qd, qdd, base=None, *, chunk=DEFAULT_C
     for sl, out, effort, _ in evaluate_chunks(model, t, q, qd, qdd, base, chunk=chunk,
                                               velocities=False):
         n = sl.stop - sl.start
-        acc.update(t[sl], effort, qd[sl], out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, 2),
-                   out["f_in"], out["n_in"], joint_force=out["joint_force"])
+        acc.update(t[sl], effort, qd[sl], out.get("pin_force", np.zeros((n, 0, 2))),
+                   out["f_in"], out["n_in"], joint_force=out["joint_force"],
+                   pin_moment=out.get("pin_moment", np.zeros((n, 0, 2))))
         if manipulability:
             R, p = body_poses(model, out["q_tree"])
             m = measures.manipulability(active_jacobian(model, tree_jacobian(model, R, p),

@@ -7,7 +7,10 @@ position column per active joint, named `NAME` or `q:NAME`; optionally one veloc
 end in a unit in brackets, which must be SI (`time [s]`, `q:j1 [rad]` or `[m]`, `[rad/s]`,
 `[m/s^2]`, ...). When the robot's active joint names are given and the position names are
 those names, columns are matched by name; otherwise they are taken in order. Missing qd, qdd
-come from differentiation (engine.trajectory.from_samples).
+come from differentiation (engine.trajectory.from_samples). The base's sampled motion may come
+along, in the world frame at the base placement, each as three columns `FIELD:x`, `FIELD:y`,
+`FIELD:z` (all three or none): `base_omega [rad/s]`, `base_omega_dot [rad/s^2]`,
+`base_accel [m/s^2]`, `base_velocity [m/s]` (trajectory_spec's "samples" parameters).
 
 Export (`write_result_csv`, `export_result_csv`): `time [s]` then every stored array
 flattened, one column per element, named `field:label.label [unit]`, e.g.
@@ -29,10 +32,12 @@ from mbmap.engine.trajectory import from_samples
 from .atomic import atomic_path
 from .h5file import check_format, open_file
 from .h5results import read_info, result_layout
-from .trajectory_spec import TrajectorySpec
+from .trajectory_spec import BASE_FIELDS, TrajectorySpec
 
 _UNITS = {"t": {"s"}, "q": {"rad", "m"}, "qd": {"rad/s", "m/s"},
-          "qdd": {"rad/s^2", "m/s^2", "rad/s2", "m/s2", "rad/s²", "m/s²"}}
+          "qdd": {"rad/s^2", "m/s^2", "rad/s2", "m/s2", "rad/s²", "m/s²"},
+          "base_omega": {"rad/s"}, "base_omega_dot": {"rad/s^2", "rad/s2", "rad/s²"},
+          "base_accel": {"m/s^2", "m/s2", "m/s²"}, "base_velocity": {"m/s"}}
 _UNIT = re.compile(r"^(.*?)\s*\[([^\]]*)\]\s*$")
 BLOCK_ROWS = 4096
 
@@ -61,6 +66,11 @@ def _column(path, name):
     base, unit = (m.group(1).strip(), m.group(2).strip()) if m else (name.strip(), None)
     if base.lower() in ("time", "t"):
         kind, joint = "t", ""
+    elif base.split(":", 1)[0] in BASE_FIELDS:
+        kind, joint = base.split(":", 1)
+        if joint not in ("x", "y", "z"):
+            raise ProjectFileError(f"{path}: header column {name!r}: expected {kind}:x, "
+                                   f"{kind}:y or {kind}:z")
     elif base.startswith(("qd:", "qdd:", "q:")):
         kind, joint = base.split(":", 1)
         joint = joint.strip()
@@ -140,6 +150,14 @@ def read_samples(path, joint_names=None) -> dict:
             raise ProjectFileError(f"{path}: {k} columns {sorted(g)} must match the position "
                                    f"columns {names} one to one")
         out[k] = data[:, [g[j] for j in names]]
+    for k in BASE_FIELDS:
+        g = {axis: c for c, (kk, axis) in enumerate(cols) if kk == k}
+        if not g:
+            continue
+        if sorted(g) != ["x", "y", "z"]:
+            raise ProjectFileError(f"{path}: {k} needs the three columns {k}:x, {k}:y, {k}:z, "
+                                   f"got {sorted(g)}")
+        out[k] = data[:, [g[a] for a in "xyz"]]
     t = out["t"]
     back = np.nonzero(np.diff(t) <= 0)[0]
     if back.size:
@@ -152,10 +170,10 @@ def read_samples(path, joint_names=None) -> dict:
 def import_trajectory_csv(path, joint_names=None) -> TrajectorySpec:
     """A "samples" TrajectorySpec from a CSV file (see the module docstring)."""
     s = read_samples(path, joint_names)
-    params = {k: s[k] for k in ("t", "q", "qd", "qdd") if k in s}
+    motion = {k: s[k] for k in ("t", "q", "qd", "qdd") if k in s}
     try:
-        from_samples(**params)              # differentiability (N >= 3) and finiteness
-        return TrajectorySpec("samples", params)
+        from_samples(**motion)              # differentiability (N >= 3) and finiteness
+        return TrajectorySpec("samples", {**motion, **{k: s[k] for k in BASE_FIELDS if k in s}})
     except MBMAPError as exc:
         raise ProjectFileError(f"{os.fspath(path)}: {exc}") from None
 

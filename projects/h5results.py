@@ -51,6 +51,8 @@ def _axes(name: str, lab: dict) -> tuple:
         return ("sample", "passive joint"), [lab["passive"]], "passive"
     if name == "pin_force":
         return ("sample", "cut", "component"), [lab["cuts"], ["x", "z"]], None
+    if name == "pin_moment":
+        return ("sample", "cut", "component"), [lab["cuts"], ["x", "y"]], None
     if name in ("interface_force", "interface_moment"):
         return ("sample", "module", "component"), [lab["modules"], XYZ], None
     if name in ("joint_force", "joint_moment", "body_position"):
@@ -145,9 +147,14 @@ class ResultWriter:
         self.sizing = SizingAccumulator()
 
     @classmethod
-    def for_model(cls, parent, name, model: Model, n_samples, *, fingerprint, jacobian=False):
-        return cls(parent, name, n_samples, fingerprint=fingerprint,
-                   layout=layout(model, jacobian=jacobian), lab=labels(model),
+    def for_model(cls, parent, name, model: Model, n_samples, *, fingerprint, jacobian=False,
+                  fields=None):
+        """A writer of `model`'s result arrays (only `fields`, when given: a result stored by
+        an older MBMAP keeps its own set of arrays)."""
+        lay = layout(model, jacobian=jacobian)
+        if fields is not None:
+            lay = {k: v for k, v in lay.items() if k in fields}
+        return cls(parent, name, n_samples, fingerprint=fingerprint, layout=lay, lab=labels(model),
                    active_units=joint_units(model), passive_units=_passive_units(model))
 
     def write(self, sl: slice, arrays: dict) -> None:
@@ -183,7 +190,7 @@ def write_result(parent: h5py.Group, name: str, result: Result, model: Model | N
     from `model` when given, else from the Result itself."""
     if model is not None:
         w = ResultWriter.for_model(parent, name, model, result.n_samples, fingerprint=fingerprint,
-                                   jacobian="jacobian" in result.arrays)
+                                   jacobian="jacobian" in result.arrays, fields=set(result.arrays))
     else:
         lab = {k: list(result.labels.get(k, [])) for k in _LABEL_KEYS}
         w = ResultWriter(parent, name, result.n_samples, fingerprint=fingerprint,

@@ -18,7 +18,8 @@ FIGURES = {
     "rms_power": ("W", "RMS power of each actuator"),
     "energy_drawn": ("J", "∫ max(power, 0) dt per actuator (no regeneration)"),
     "energy_net": ("J", "∫ power dt per actuator"),
-    "peak_pin_force": ("N", "largest |cut force| per loop cut (axis cuts: N m)"),
+    "peak_pin_force": ("N", "largest |cut force| per loop cut (zero for axis cuts)"),
+    "peak_pin_moment": ("N m", "largest |constraint moment| per axis cut (zero for planar cuts)"),
     "peak_interface_force": ("N", "largest |force| at each module's input frame"),
     "peak_interface_moment": ("N m", "largest |moment| at each module's input frame"),
     "peak_joint_force": ("N", "largest |reaction force| at each body's joint, linkage pins included"),
@@ -28,7 +29,8 @@ INPUTS = ("time", "effort", "qd", "pin_force", "interface_force", "interface_mom
 
 def gather(acc: SizingAccumulator, arrays: dict) -> None:
     acc.update(*(np.asarray(arrays[k]) for k in INPUTS),
-               joint_force=np.asarray(arrays["joint_force"]) if "joint_force" in arrays else None)
+               joint_force=np.asarray(arrays["joint_force"]) if "joint_force" in arrays else None,
+               pin_moment=np.asarray(arrays["pin_moment"]) if "pin_moment" in arrays else None)
 
 
 def write(group: h5py.Group, acc: SizingAccumulator) -> None:

@@ -72,6 +72,10 @@ def _sizing_lines(path, name) -> list[str]:
         i = int(np.argmax(fig["peak_pin_force"]))
         out.append(f"    largest pin force {fig['peak_pin_force'][i]:.4g} N at t = "
                    f"{fig['peak_pin_force_time'][i]:.4g} s")
+    if np.any(fig.get("peak_pin_moment", [])):
+        i = int(np.argmax(fig["peak_pin_moment"]))
+        out.append(f"    largest axis-cut moment {fig['peak_pin_moment'][i]:.4g} N m at t = "
+                   f"{fig['peak_pin_moment_time'][i]:.4g} s")
     return out
 
 

@@ -69,8 +69,9 @@ def run_project(project_path, names=None, progress=None, cancel=None, *, jacobia
                 t0 = time.perf_counter()
                 w = ResultWriter.for_model(f["results"], n, model, traj.n_samples,
                                            fingerprint=project.fingerprint(n), jacobian=jacobian)
+                moving = project.trajectories[n].model_for(model)   # its sampled base motion
                 try:
-                    for sl, arrays in iter_evaluate(model, traj.t, traj.q, traj.qd, traj.qdd,
+                    for sl, arrays in iter_evaluate(moving, traj.t, traj.q, traj.qd, traj.qdd,
                                                     chunk=chunk, jacobian=jacobian):
                         w.write(sl, arrays)
                         done += sl.stop - sl.start

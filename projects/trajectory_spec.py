@@ -10,7 +10,10 @@ Kinds and their `params` (SI: rad or m per active joint, s, Hz; "(n,)" = one per
     spline       times (K,), waypoints (K, n)                         clamped cubic spline
     sinusoid     q0 (n,), amplitude scalar|(n,), frequency scalar|(n,) [Hz], duration,
                  phase scalar|(n,) (optional, default 0)
-    samples      t (N,), q (N, n), qd (N, n) (optional), qdd (N, n) (optional)
+    samples      t (N,), q (N, n), qd (N, n) (optional), qdd (N, n) (optional), and the
+                 base's sampled motion (optional, each (N, 3), world frame at the base
+                 placement, engine.base_motion.BaseMotion): base_omega [rad/s],
+                 base_omega_dot [rad/s²], base_accel [m/s²], base_velocity [m/s]
 
 Every kind but "samples" needs exactly one of `rate` [Hz] and `n_samples`; "samples" takes
 neither. Parameters of "samples" are stored as read-only float64 arrays (datasets in the
@@ -20,11 +23,12 @@ from __future__ import annotations
 
 import hashlib
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from mbmap.engine import trajectory as tr
+from mbmap.engine.base_motion import BaseMotion
 from mbmap.engine.errors import TrajectoryError
 from mbmap.engine.evaluate import joint_units
 from mbmap.engine.model import Model
@@ -34,8 +38,11 @@ KINDS = {
     "trapezoidal": (("q0", "q1", "v_max", "a_max"), ()),
     "spline": (("times", "waypoints"), ()),
     "sinusoid": (("q0", "amplitude", "frequency", "duration"), ("phase",)),
-    "samples": (("t", "q"), ("qd", "qdd")),
+    "samples": (("t", "q"), ("qd", "qdd", "base_omega", "base_omega_dot", "base_accel",
+                             "base_velocity")),
 }
+BASE_FIELDS = {"base_omega": "omega", "base_omega_dot": "omega_dot", "base_accel": "accel",
+               "base_velocity": "velocity"}        # samples parameter -> BaseMotion field
 _GENERATORS = {"quintic": tr.quintic, "trapezoidal": tr.trapezoidal, "spline": tr.spline,
                "sinusoid": tr.sinusoid}
 _SCALARS = {"duration"}                 # params that must be a single number
@@ -158,6 +165,26 @@ class TrajectorySpec:
         return int(a.shape[-1]) if a.ndim >= 1 else 1
 
     # --- generation
+    def base_motion(self) -> BaseMotion | None:
+        """The sampled base motion a "samples" trajectory carries (None: it carries none, and
+        the robot's own base motion applies). A trajectory's base motion replaces the robot's
+        for that trajectory; fields it leaves out are zero."""
+        given = {f: self.params[k] for k, f in BASE_FIELDS.items() if k in self.params}
+        if not given:
+            return None
+        n = len(self.params["t"])
+        for k, f in BASE_FIELDS.items():
+            if k in self.params and self.params[k].shape != (n, 3):
+                raise TrajectoryError(f"samples trajectory: parameter '{k}' must have shape "
+                                      f"({n}, 3) (one x, y, z per sample), got "
+                                      f"{self.params[k].shape}")
+        return BaseMotion(**given)
+
+    def model_for(self, model: Model) -> Model:
+        """`model` with this trajectory's sampled base motion, if it carries one."""
+        base = self.base_motion()
+        return model if base is None else replace(model, base_motion=base)
+
     def generate(self, model: Model, name: str = "") -> tr.Trajectory:
         """The engine Trajectory for `model`, checked against its active joints' position
         limits (TrajectoryError naming the joint and the time)."""
@@ -167,7 +194,9 @@ class TrajectorySpec:
                                   f"{self.n_joints} joint(s) but the robot has {na} active joint(s) "
                                   f"({', '.join(model.active_names)})")
         if self.kind == "samples":
-            traj = tr.from_samples(**self.params, name=name)
+            self.base_motion()                       # shapes checked
+            motion = {k: v for k, v in self.params.items() if k not in BASE_FIELDS}
+            traj = tr.from_samples(**motion, name=name)
         else:
             sampling = {"rate": self.rate} if self.rate is not None else {"n_samples": self.n_samples}
             traj = _GENERATORS[self.kind](**self.params, **sampling, name=name)

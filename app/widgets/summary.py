@@ -58,9 +58,9 @@ class SummaryPanel(QWidget):
             it.setToolTip(3, f"RMS power {rp:.4g} W")
             g.addChild(it)
         if s.pins:
-            g = group("Pin forces (peak |F|)")
-            for name, f, t in s.pins:
-                it = QTreeWidgetItem([name, f"{f:.4g} N", f"{t:.3f}"])
+            g = group("Pin loads (peak |F|; axis cuts |M|)")
+            for name, f, t, unit in s.pins:
+                it = QTreeWidgetItem([name, f"{f:.4g} {unit}", f"{t:.3f}"])
                 it.setData(0, _TIME, t)
                 g.addChild(it)
         g = group("Module interfaces (peak |F|, |M|)")
@@ -69,9 +69,10 @@ class SummaryPanel(QWidget):
             it.setData(0, _TIME, tf)
             g.addChild(it)
         if s.closure is not None:
-            res, tr, cond, tc = s.closure
+            res, tr, cond, tc, ang, ta = s.closure
             g = group("Loop closure")
             for text, value, t in (("largest residual", f"{res * 1e3:.3g} mm", tr),
+                                   ("largest angular residual", f"{ang:.3g} rad", ta),
                                    ("largest condition no.", f"{cond:.4g}", tc)):
                 it = QTreeWidgetItem([text, value, f"{t:.3f}"])
                 it.setData(0, _TIME, t)
