@@ -63,12 +63,12 @@ class View:
         xy = np.asarray(points) @ self.P.T
         lo, hi = xy.min(axis=0), xy.max(axis=0)
         span = max(float((hi - lo).max()), 0.05)
-        self.scale = min((W - 360) / span, (H - 160) / span) * 0.9
+        self.scale = min((W - 360) / span, (H - 220) / span) * 0.75
         self.centre = 0.5 * (lo + hi)
 
     def __call__(self, x) -> QPointF:
         u, v = (np.asarray(x) @ self.P.T - self.centre) * self.scale
-        return QPointF((W - 300) / 2 + u, H / 2 - v)
+        return QPointF((W - 300) / 2 + u, H / 2 + 30 - v)
 
 
 def _arrow_head(painter, tip: QPointF, frm: QPointF, size=9.0):
