@@ -24,7 +24,7 @@ def test_new_run_info_export_import(cli, tmp_path):
     code, out, err = cli("run", p)          # not a terminal: no progress bar
     assert (code, err) == (0, "") and "'default': 1001 samples" in out
     code, out, _ = cli("info", p)
-    assert "default: 1001 samples, 27 arrays, current" in out
+    assert "default: 1001 samples, 29 arrays, current" in out
 
     code, out, err = cli("export", p, "--csv", tmp_path / "r.csv", "--fields", "effort")
     assert code == 0 and (tmp_path / "r.csv").read_text().startswith("time [s],effort:1_base_revolute/turn [N m]")
@@ -57,7 +57,7 @@ def test_stale_shown_by_info(cli, t3_file):
     p.robot = p.robot.with_param(2, "h_w", 0.2)
     h5file.save_project(p, t3_file)
     code, out, _ = cli("info", t3_file)
-    assert code == 0 and "default: 201 samples, 27 arrays, STALE (robot or trajectory changed" in out
+    assert code == 0 and "default: 201 samples, 29 arrays, STALE (robot or trajectory changed" in out
 
 
 def test_new_with_example_and_run_flag(cli, tmp_path):
