@@ -21,7 +21,7 @@ import numpy as np
 
 from mbmap.engine.errors import ModelError
 from mbmap.engine.rotations import rot_x, rot_y, rot_z
-from mbmap.engine.structure import Cut, Frame, Joint, ModuleStructure
+from mbmap.engine.structure import Body, Cut, Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
 from .schema import Parameter, angle, body_parameters, length
@@ -82,8 +82,13 @@ class SphericalParallel(ModuleType):
           for i in (1, 2, 3) for b, s in (("min", -1), ("max", 1))),
         *body_parameters("proximal", "Each proximal arc link", *_arc_mass(math.pi / 2)),
         *body_parameters("distal", "Each distal arc link", *_arc_mass(math.pi / 2, mass=1.0)),
-        *body_parameters("platform", "Platform (in its joint-1 frame)", 1.5, (0, 0, 0),
-                         np.diag([0.004, 0.004, 0.006])),
+        Parameter("platform_frame", "", 0.0, 0.0, 1.0, "Frame of the platform's mass "
+                  "properties: 1 the module's output frame O (set this to enter a platform's "
+                  "data as a designer has it), 0 the platform body frame (leg 1's platform-"
+                  "joint frame, tilted at home; the default, which older files mean)",
+                  choices=(0.0, 1.0)),
+        *body_parameters("platform", "Platform (in the frame platform_frame names)", 1.5,
+                         (0, 0, 0), np.diag([0.004, 0.004, 0.006])),
     )
 
     @classmethod
@@ -113,6 +118,11 @@ class SphericalParallel(ModuleType):
         v_in_body = [R_plat[0].T @ (R_plat[i] @ E_Z) for i in range(3)]
         plat_sketch = [tuple(ARC_RADIUS * x) for x in v_in_body] + [tuple(ARC_RADIUS * v_in_body[0])]
         platform = cls.body(v, "platform", "platform", sketch=plat_sketch, radius=0.02)
+        R_out = R_plat[0].T                          # output frame O in the platform body frame
+        p_out = R_out @ (v["L_out"] * E_Z)
+        if v["platform_frame"] == 1.0:               # given about O: into the body frame
+            platform = Body(platform.name, platform.mass, p_out + R_out @ platform.com,
+                            R_out @ platform.inertia @ R_out.T, platform.sketch, platform.radius)
         lim = lambda i: (v[f"q{i}_min"], v[f"q{i}_max"])  # noqa: E731
         bodies = [prox(1), dist(1), platform, prox(2), dist(2), prox(3), dist(3)]
         joints = [
@@ -132,5 +142,5 @@ class SphericalParallel(ModuleType):
                 Cut("platform3", "axis", 6, axis_in_distal, 2, v_in_body[2])]
         # passive order: elbow1, platform1, elbow2, elbow3 (joint order)
         home = (np.zeros(3), np.array([phi[0], phi_p, phi[1], phi[2]]))
-        output = Frame(2, R_plat[0].T @ (v["L_out"] * E_Z), R_plat[0].T)
+        output = Frame(2, p_out, R_out)
         return ModuleStructure(name, bodies, joints, output, cuts, home=home)
