@@ -22,14 +22,17 @@ class Curve:
 AXIS = {"Actuator efforts": "effort", "Motor-side efforts": "motor",
         "Rigid-body efforts": "rigid", "Joint positions": "q", "Joint velocities": "qd",
         "Joint accelerations": "qdd", "Actuator power": "power", "Pin forces": "pin force",
-        "Pin moments": "pin moment", "Interface forces": "interface F", "Interface moments": "interface M",
-        "Closure residual": "residual", "Closure conditioning": "cond.", "Energy": "energy",
+        "Pin moments": "pin moment", "Interface forces": "interface F",
+        "Interface moments": "interface M",
+        "Closure residual": "residual", "Angular closure residual": "residual",
+        "Closure conditioning": "cond.", "Energy": "energy",
         "Tool position": "tool"}
 GROUPS = ("Actuator efforts", "Motor-side efforts", "Rigid-body efforts", "Joint positions",
           "Joint velocities", "Joint accelerations", "Actuator power", "Pin forces",
-          "Pin moments", "Interface forces", "Interface moments", "Closure residual", "Closure conditioning",
-          "Energy", "Tool position")
-DEFAULT_GROUPS = ("Actuator efforts", "Joint positions", "Actuator power", "Pin forces")
+          "Pin moments", "Interface forces", "Interface moments", "Closure residual",
+          "Angular closure residual", "Closure conditioning", "Energy", "Tool position")
+DEFAULT_GROUPS = ("Actuator efforts", "Joint positions", "Actuator power", "Pin forces",
+                  "Pin moments")
 
 
 def short_label(name: str) -> str:
@@ -59,19 +62,14 @@ def curves(result) -> list[Curve]:
         out.append(Curve(f"power/{name}", "Actuator power", short_label(name), "W",
                          a["power"][:, j]))
     for c, name in enumerate(lab.get("cuts", [])):
-        pf = a["pin_force"][:, c]
-        out.append(Curve(f"pin/{name}/|F|", "Pin forces", f"{short_label(name)} |F|", "N",
-                         np.linalg.norm(pf, axis=1)))
-        for k, axis in enumerate("xz"):
-            out.append(Curve(f"pin/{name}/{axis}", "Pin forces", f"{short_label(name)} {axis}", "N",
-                             pf[:, k]))
-        if "pin_moment" in a:           # axis cuts: in the cut joint's frame
-            pm = a["pin_moment"][:, c]
-            out.append(Curve(f"pin_moment/{name}/|M|", "Pin moments", f"{short_label(name)} |M|",
-                             "N m", np.linalg.norm(pm, axis=1)))
-            for k, axis in enumerate("xy"):
-                out.append(Curve(f"pin_moment/{name}/{axis}", "Pin moments",
-                                 f"{short_label(name)} {axis}", "N m", pm[:, k]))
+        values, unit, axis_cut = units.cut_load(a, c)     # axis cuts: moment, cut joint frame
+        key, group, size = ("pin_moment", "Pin moments", "|M|") if axis_cut else \
+            ("pin", "Pin forces", "|F|")
+        out.append(Curve(f"{key}/{name}/{size}", group, f"{short_label(name)} {size}", unit,
+                         np.linalg.norm(values, axis=1)))
+        for k, axis in enumerate("xy" if axis_cut else "xz"):
+            out.append(Curve(f"{key}/{name}/{axis}", group, f"{short_label(name)} {axis}", unit,
+                             values[:, k]))
     for field, group, unit in (("interface_force", "Interface forces", "N"),
                                ("interface_moment", "Interface moments", "N m")):
         for m, name in enumerate(lab.get("modules", [])):
@@ -84,8 +82,8 @@ def curves(result) -> list[Curve]:
     out.append(Curve("closure_residual", "Closure residual", "largest residual", "mm",
                      a["closure_residual"] * 1000.0))
     if "closure_residual_angle" in a:
-        out.append(Curve("closure_residual_angle", "Closure residual", "largest angular residual",
-                         "rad", a["closure_residual_angle"]))
+        out.append(Curve("closure_residual_angle", "Angular closure residual",
+                         "largest angular residual", "rad", a["closure_residual_angle"]))
     out.append(Curve("closure_condition", "Closure conditioning", "condition number", "",
                      a["closure_condition"]))
     for field, label in (("kinetic_energy", "kinetic"), ("potential_energy", "potential")):
@@ -99,6 +97,6 @@ def default_checked(curve: Curve, has_loops: bool) -> bool:
     """Curves shown before the designer chooses."""
     if curve.group not in DEFAULT_GROUPS:
         return False
-    if curve.group == "Pin forces":
-        return curve.key.endswith("|F|")
+    if curve.group in ("Pin forces", "Pin moments"):
+        return curve.key.endswith(("|F|", "|M|"))
     return True

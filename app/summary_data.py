@@ -44,12 +44,8 @@ def summarize(result) -> Summary:
         s.actuators.append((name, units.effort_unit(result.joint_units[j]), pe, te, _rms(e),
                             pp, tp, _rms(p)))
     for c, name in enumerate(lab.get("cuts", [])):
-        force = a["pin_force"][:, c]
-        moment = a["pin_moment"][:, c] if "pin_moment" in a else np.zeros_like(force)
-        if np.any(moment) and not np.any(force):        # an axis cut: a constraint moment
-            s.pins.append((name, *_peak(np.linalg.norm(moment, axis=1), t), "N m"))
-        else:
-            s.pins.append((name, *_peak(np.linalg.norm(force, axis=1), t), "N"))
+        values, unit, _ = units.cut_load(a, c)
+        s.pins.append((name, *_peak(np.linalg.norm(values, axis=1), t), unit))
     for m, name in enumerate(lab.get("modules", [])):
         f = np.linalg.norm(a["interface_force"][:, m], axis=1)
         n = np.linalg.norm(a["interface_moment"][:, m], axis=1)

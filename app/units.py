@@ -51,3 +51,13 @@ def fmt(value: float, unit: str = "", digits: int = 4) -> str:
     """A number with its unit for labels and tooltips."""
     text = f"{value:.{digits}g}"
     return f"{text} {unit}".strip()
+
+
+def cut_load(arrays: dict, c: int):
+    """(values (N, 2), unit, is_axis_cut) of cut c: an axis cut's constraint moment [N m]
+    (pin_moment, force identically zero), else the cut force [N] (pin_force)."""
+    force = arrays["pin_force"][:, c]
+    moment = arrays["pin_moment"][:, c] if "pin_moment" in arrays else None
+    if moment is not None and moment.any() and not force.any():
+        return moment, "N m", True
+    return force, "N", False
