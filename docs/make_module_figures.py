@@ -25,6 +25,7 @@ from mbmap.engine import loops
 from mbmap.engine.kinematics import body_poses
 from mbmap.engine.model import REVOLUTE
 from mbmap.module_library import ModuleSpec, RobotSpec, all_types, lookup
+from mbmap.module_library.reference import _moved_by
 from mbmap.projects.trajectory_spec import default_ranges
 
 OUT = Path(__file__).resolve().parent / "figures"
@@ -146,10 +147,15 @@ def figure(name: str) -> QImage:
     draw_frame(painter, view, np.eye(3), np.zeros(3), 1.4 * L, "I (input)", 3.0)
     draw_frame(painter, view, R_out, p_out, 1.4 * L, "O (output)", 3.0)
     legend = []
+    moved = _moved_by(cls, cls.build())
     for b, body in enumerate(st.bodies):
         j = st.joints[b]
         draw_frame(painter, view, R[b], p[b], L, f"{b + 1}", 1.2)
         o = view(p[b])
+        if moved[b]:                    # the parameters that place this joint
+            painter.setPen(QPen(QColor(90, 90, 90)))
+            painter.drawText(o + QPointF(-12 - 7 * len(", ".join(moved[b])), -10),
+                             f"{j.name}: {', '.join(moved[b])}")
         if j.kind != "fixed":
             active = b in st.active_joints
             painter.setPen(QPen(Qt.black, 1.5))
@@ -186,7 +192,8 @@ def figure(name: str) -> QImage:
     y += 30
     painter.drawText(QPointF(W - 290, y), "filled: active joint, open: passive;")
     painter.drawText(QPointF(W - 290, y + 16), "purple arrow: positive sense of q;")
-    painter.drawText(QPointF(W - 290, y + 32), "x red, y green, z blue")
+    painter.drawText(QPointF(W - 290, y + 32), "x red, y green, z blue;")
+    painter.drawText(QPointF(W - 290, y + 48), "grey: joint, the parameters placing it")
     painter.end()
     return img
 
