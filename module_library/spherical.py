@@ -25,6 +25,7 @@ from mbmap.engine.structure import Body, Cut, Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
 from .schema import Parameter, angle, body_parameters, length
+from .spherical_assembly import SphericalLegs
 
 ARC_RADIUS = 0.15   # drawn radius of the arc links [m]
 E_Z = np.array([0.0, 0.0, 1.0])
@@ -143,4 +144,6 @@ class SphericalParallel(ModuleType):
         # passive order: elbow1, platform1, elbow2, elbow3 (joint order)
         home = (np.zeros(3), np.array([phi[0], phi_p, phi[1], phi[2]]))
         output = Frame(2, p_out, R_out)
-        return ModuleStructure(name, bodies, joints, output, cuts, home=home)
+        legs = SphericalLegs(np.array(R_base), np.array(theta), np.array([R @ E_Z for R in R_plat]),
+                             R_plat[0], a1, a2, home[1])
+        return ModuleStructure(name, bodies, joints, output, cuts, legs.assemble, home=home)
