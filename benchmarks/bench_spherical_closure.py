@@ -1,6 +1,7 @@
-"""Loop closure per sample: the spherical shoulder (module 9, no closed-form assembly) on a
-90-sample trajectory that does not start at home, against the seven-bar (closed-form start),
-the same motion shape; best of 5 wall times of engine.loops.solve_all.
+"""Loop closure per sample: the spherical shoulder (module 9, batched start: platform orientation
+by Newton on 3 unknowns, legs in closed form) on a trajectory that does not start at home,
+against the seven-bar (closed-form start), the same motion shape; best of 5 wall times of
+engine.loops.solve_all, and the ratio of the two per-sample costs.
 
 Run: python benchmarks/bench_spherical_closure.py [--json]
 """
@@ -36,11 +37,16 @@ def main():
     args = ap.parse_args()
     rows = {f"{name} ({seq}), {n} samples": per_sample(seq, n) * 1e6
             for name, seq in (("spherical", "9"), ("seven-bar", "8")) for n in (90, 1000)}
+    ratios = {f"spherical / seven-bar, {n} samples": rows[f"spherical (9), {n} samples"]
+              / rows[f"seven-bar (8), {n} samples"] for n in (90, 1000)}
     if args.json:
-        print(json.dumps({k: round(v, 2) for k, v in rows.items()}, indent=2))
+        print(json.dumps({**{k: round(v, 2) for k, v in rows.items()},
+                          **{k: round(v, 1) for k, v in ratios.items()}}, indent=2))
     else:
         for k, v in rows.items():
             print(f"{k:>36}: {v:8.1f} µs per sample")
+        for k, v in ratios.items():
+            print(f"{k:>36}: {v:8.1f} x")
 
 
 if __name__ == "__main__":

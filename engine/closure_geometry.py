@@ -14,6 +14,7 @@ from .kinematics import chain_poses
 from .model import FIXED, PRISMATIC, REVOLUTE
 from .smallmat import block_lower_inverse, inverse
 from .structure import ModuleStructure
+from .vec3 import cross_last
 
 _KIND = {"fixed": FIXED, "revolute": REVOLUTE, "prismatic": PRISMATIC}
 
@@ -61,9 +62,9 @@ def perp_basis(u):
     """Two unit vectors (n, 3) perpendicular to the unit vectors u (n, 3)."""
     ref = np.zeros_like(u)
     ref[np.arange(len(u)), np.argmin(np.abs(u), axis=1)] = 1.0
-    e1 = np.cross(u, ref)
+    e1 = cross_last(u, ref)
     e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    return e1, np.cross(u, e1)
+    return e1, cross_last(u, e1)
 
 
 @dataclass
@@ -116,7 +117,7 @@ def geometry(st: ModuleStructure, ch: Chain, q: np.ndarray, projectors=None) -> 
                     continue
                 if ch.kind[j] == REVOLUTE:
                     z = R[:, j, :, 2]
-                    d = np.cross(z, vec - p[:, j]) if cut.kind == "planar" else np.cross(z, vec)
+                    d = cross_last(z, vec - p[:, j]) if cut.kind == "planar" else cross_last(z, vec)
                 elif cut.kind == "planar":
                     d = R[:, j] @ ch.axis[j]
                 else:
@@ -140,20 +141,20 @@ def bias(st: ModuleStructure, ch: Chain, geo: Geometry, qd: np.ndarray) -> np.nd
             wp = w[:, par]
             w[:, b] = wp
             al[:, b] = al[:, par]
-            v[:, b] = v[:, par] + np.cross(wp, r)
-            ac[:, b] = ac[:, par] + np.cross(al[:, par], r) + np.cross(wp, np.cross(wp, r))
+            v[:, b] = v[:, par] + cross_last(wp, r)
+            ac[:, b] = ac[:, par] + cross_last(al[:, par], r) + cross_last(wp, cross_last(wp, r))
         k = ch.coord[b]
         if k < 0:
             continue
         if ch.kind[b] == REVOLUTE:
             z = geo.R[:, b, :, 2]
             wz = z * qd[:, k, None]
-            al[:, b] += np.cross(w[:, b], wz)
+            al[:, b] += cross_last(w[:, b], wz)
             w[:, b] += wz
         else:
             d = geo.R[:, b] @ ch.axis[b]
             vd = d * qd[:, k, None]
-            ac[:, b] += 2.0 * np.cross(w[:, b], vd)
+            ac[:, b] += 2.0 * cross_last(w[:, b], vd)
             v[:, b] += vd
     m = 2 * len(st.cuts)
     out = np.empty((n, m))
@@ -162,7 +163,7 @@ def bias(st: ModuleStructure, ch: Chain, geo: Geometry, qd: np.ndarray) -> np.nd
         for sign, body, local in ((1.0, cut.body_a, cut.point_a), (-1.0, cut.body_b, cut.point_b)):
             r = geo.R[:, body] @ local
             wb, ab = w[:, body], al[:, body]
-            a = np.cross(ab, r) + np.cross(wb, np.cross(wb, r))
+            a = cross_last(ab, r) + cross_last(wb, cross_last(wb, r))
             if cut.kind == "planar":
                 a = a + ac[:, body]
             acc[sign] = a

@@ -13,6 +13,18 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
+def cross_last(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for vectors along the last axis (…, 3), broadcast like np.cross but without its
+    per-call axis bookkeeping (which dominates on the small batches of a closure solve)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    np.subtract(a1 * b2, a2 * b1, out=out[..., 0])
+    np.subtract(a2 * b0, a0 * b2, out=out[..., 1])
+    np.subtract(a0 * b1, a1 * b0, out=out[..., 2])
+    return out
+
+
 def rotz_t(c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Rz(q)ᵀ v: coordinates in the rotated frame of a vector given in the unrotated one."""
     out = np.empty_like(v)

@@ -8,11 +8,14 @@ arc angle from w_i:
     F_i(R) = w_i · (R p_i) − cos alpha2 = 0,    i = 1, 2, 3.
 
 Three equations in the three unknowns of R: Newton with the rotation increment δ (R ← exp(δ×) R)
-has the Jacobian rows (v_i × w_i)ᵀ. All samples are solved at once, each followed from the home
-pose (actives zero, R = I) along the straight line to its own actives in steps of at most
-`max_step` of active motion: the same assembly mode the home pose is in, as a path-following
-solver keeps. The passive joint angles then follow in closed form from R (each leg's inverse
-kinematics), unwrapped about their home values.
+has the Jacobian rows (v_i × w_i)ᵀ. Anchor samples, spaced by at most `max_step` of active
+motion along the trajectory, are followed from the home pose (actives zero, R = I) along the
+straight line to their actives in steps of at most `max_step`, all anchors at once; every sample
+then starts from its preceding anchor, all samples at once. That keeps the home pose's assembly
+mode, as following the trajectory sample by sample does (the same passive angles within 1e-10,
+tests/engine/test_spherical_assembly.py), with a fixed number of array operations instead of a
+loop over anchors. The passive joint angles then follow in closed form from R (each leg's
+inverse kinematics), unwrapped about their home values.
 
 Shapes: n samples; legs L = 3.
 """
@@ -21,6 +24,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from mbmap.engine.rotations import rot_x
+from mbmap.engine.vec3 import cross_last
 
 TOL = 1e-14                 # |F| at convergence (dimensionless: cosines)
 MAX_ITER = 12               # Newton iterations after the last path step
@@ -38,29 +44,37 @@ def _wrap_near(angle, ref):
     return ref + (angle - ref + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def _rodrigues(d):
-    """exp(d×) (n, 3, 3) for rotation vectors d (n, 3)."""
-    th = np.sqrt(np.einsum("ni,ni->n", d, d))
-    small = th < 1e-8
+def _rz(angle):
+    """Rotations about z (…, 3, 3) by angles (…) [rad]."""
+    c, s = np.cos(angle), np.sin(angle)
+    out = np.zeros(np.shape(angle) + (3, 3))
+    out[..., 0, 0], out[..., 0, 1], out[..., 1, 0], out[..., 1, 1] = c, -s, s, c
+    out[..., 2, 2] = 1.0
+    return out
+
+
+def _turn(d, R):
+    """exp(d×) R (n, 3, 3) for rotation vectors d (n, 3): Rodrigues' formula on R's columns."""
+    th2 = np.einsum("ni,ni->n", d, d)
+    th = np.sqrt(th2)
+    small = th < 1e-6
     safe = np.where(small, 1.0, th)
-    a = np.where(small, 1.0 - th ** 2 / 6.0, np.sin(th) / safe)
-    b = np.where(small, 0.5 - th ** 2 / 24.0, (1.0 - np.cos(th)) / safe ** 2)
-    K = np.zeros((len(d), 3, 3))
-    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -d[:, 2], d[:, 1], -d[:, 0]
-    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = d[:, 2], -d[:, 1], d[:, 0]
-    return np.eye(3) + a[:, None, None] * K + b[:, None, None] * (K @ K)
+    a = np.where(small, 1.0 - th2 / 6.0, np.sin(th) / safe)[:, None, None]
+    b = np.where(small, 0.5 - th2 / 24.0, (1.0 - np.cos(th)) / (safe * safe))[:, None, None]
+    cols = np.swapaxes(R, 1, 2)                     # (n, column, 3)
+    dc = cross_last(d[:, None], cols)
+    return np.swapaxes(cols + a * dc + b * cross_last(d[:, None], dc), 1, 2)
 
 
 def _solve3(J, F):
     """J⁻¹ F for rows J (n, 3, 3), F (n, 3), by the rows' cross products; a step limited to
     STEP_LIMIT rad, zero where J is singular (that sample then fails the closure check that
     follows, which names it)."""
-    r0, r1, r2 = J[:, 0], J[:, 1], J[:, 2]
-    c12 = np.cross(r1, r2)
-    det = np.einsum("ni,ni->n", r0, c12)
-    x = F[:, :1] * c12 + F[:, 1:2] * np.cross(r2, r0) + F[:, 2:] * np.cross(r0, r1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x = np.nan_to_num(x / det[:, None], nan=0.0, posinf=0.0, neginf=0.0)
+    adj = cross_last(J[:, [1, 2, 0]], J[:, [2, 0, 1]])          # rows r1×r2, r2×r0, r0×r1
+    det = np.einsum("ni,ni->n", J[:, 0], adj[:, 0])
+    x = np.einsum("nl,nli->ni", F, adj)
+    ok = np.abs(det) > 1e-300
+    x = np.where(ok[:, None], x / np.where(ok, det, 1.0)[:, None], 0.0)
     big = np.abs(x).max(axis=1, keepdims=True)
     return x / np.maximum(1.0, big / STEP_LIMIT)
 
@@ -84,31 +98,49 @@ class SphericalLegs:
     def elbow_frames(self, qa):
         """Each leg's elbow-joint frame before the elbow turns, in I (n, 3, 3, 3); its z is the
         elbow axis w_i. qa (n, 3) the actuated coordinates [rad]."""
-        ang = qa + self.theta
-        c, s = np.cos(ang), np.sin(ang)
-        ca, sa = np.cos(self.alpha1), np.sin(self.alpha1)
-        Rz = np.zeros(qa.shape + (3, 3))
-        Rz[..., 0, 0], Rz[..., 0, 1], Rz[..., 1, 0], Rz[..., 1, 1] = c, -s, s, c
-        Rz[..., 2, 2] = 1.0
-        Rx = np.array([[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]])
-        return self.R_base @ Rz @ Rx
+        return self.R_base @ _rz(qa + self.theta) @ rot_x(self.alpha1)
 
-    def platform_orientation(self, qa, max_step):
-        """R (n, 3, 3): O in I for actuated coordinates qa (n, 3), followed from home."""
-        n = qa.shape[0]
+    def elbow_axes(self, qa):
+        """Each leg's elbow axis w_i in I (n, 3, 3) for actuated coordinates qa (n, 3):
+        w = R_base Rz(q + theta) (0, −sin alpha1, cos alpha1)."""
+        ang = qa + self.theta
+        sa, ca = np.sin(self.alpha1), np.cos(self.alpha1)
+        Rb = self.R_base
+        return (np.sin(ang)[..., None] * (sa * Rb[:, :, 0]) - np.cos(ang)[..., None] * (sa * Rb[:, :, 1])
+                + ca * Rb[:, :, 2])
+
+    def newton(self, qa, R, steps=1):
+        """Platform orientations (n, 3, 3) closing the legs at actuated coordinates qa (n, 3),
+        from R (n, 3, 3). steps > 1: R is the home orientation (actives zero) and the actives
+        go from zero to qa in `steps` equal steps, one Newton iteration each; then iterations
+        at qa until every |F| <= TOL (or MAX_ITER more)."""
         cos2 = np.cos(self.alpha2)
-        steps = max(1, int(np.ceil(np.abs(qa).max(initial=0.0) / max_step)))
-        R = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-        err = np.full(n, np.inf)
+        err = np.full(len(qa), np.inf)
         for it in range(steps + MAX_ITER):
-            if it >= steps and err.max() <= TOL:
+            if it >= steps and err.max(initial=0.0) <= TOL:
                 break
-            w = self.elbow_frames(qa * min(1.0, (it + 1) / steps))[..., :, 2]   # (n, 3, 3)
+            w = self.elbow_axes(qa * min(1.0, (it + 1) / steps))
             v = np.einsum("nij,lj->nli", R, self.p)
             F = np.einsum("nli,nli->nl", w, v) - cos2
             err = np.abs(F).max(axis=1)
-            R = _rodrigues(-_solve3(np.cross(v, w), F)) @ R
+            R = _turn(-_solve3(cross_last(v, w), F), R)
         return R
+
+    def platform_orientation(self, qa, max_step):
+        """R (n, 3, 3): O in I for actuated coordinates qa (n, 3). Anchor samples spaced by at
+        most `max_step` of active motion along the trajectory are followed from home (all at
+        once); every sample then starts from its preceding anchor."""
+        n = qa.shape[0]
+        if n == 0:
+            return np.zeros((0, 3, 3))
+        travel = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qa, axis=0)).max(axis=1))])
+        marks = np.arange(0.0, travel[-1], max_step)
+        anchors = np.unique(np.concatenate([[0], np.searchsorted(travel, marks, side="right") - 1]))
+        qa_anchor = qa[anchors]
+        steps = max(1, int(np.ceil(np.abs(qa_anchor).max(initial=0.0) / max_step)))
+        R_anchor = self.newton(qa_anchor, np.broadcast_to(np.eye(3), (len(anchors), 3, 3)), steps)
+        owner = np.searchsorted(anchors, np.arange(n), side="right") - 1
+        return self.newton(qa, R_anchor[owner])
 
     def passive_angles(self, qa, R):
         """Passive coordinates (n, 4) — elbow 1, platform 1, elbow 2, elbow 3 — for actuated
@@ -116,12 +148,8 @@ class SphericalLegs:
         E = self.elbow_frames(qa)                                          # (n, 3, 3, 3)
         v = np.einsum("nij,lj->nli", R, self.p)
         elbow = _about_z(np.einsum("nlji,nlj->nli", E, v))                 # (n, 3)
-        ca, sa = np.cos(self.alpha2), np.sin(self.alpha2)
-        Rx = np.array([[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]])
-        c, s = np.cos(elbow[:, 0]), np.sin(elbow[:, 0])
-        Rz = np.zeros((len(qa), 3, 3))
-        Rz[:, 0, 0], Rz[:, 0, 1], Rz[:, 1, 0], Rz[:, 1, 1], Rz[:, 2, 2] = c, -s, s, c, 1.0
-        M = np.swapaxes(E[:, 0] @ Rz @ Rx, 1, 2) @ R @ self.R_plat1         # Rz(platform 1)
+        distal1_end = E[:, 0] @ _rz(elbow[:, 0]) @ rot_x(self.alpha2)
+        M = np.swapaxes(distal1_end, 1, 2) @ R @ self.R_plat1               # Rz(platform 1)
         plat = np.arctan2(M[:, 1, 0], M[:, 0, 0])
         out = np.stack([elbow[:, 0], plat, elbow[:, 1], elbow[:, 2]], axis=1)
         return _wrap_near(out, self.home_passive)
