@@ -6,10 +6,12 @@ from __future__ import annotations
 import warnings
 from typing import ClassVar
 
+import numpy as np
+
 from mbmap.engine.errors import ModelError, PhysicsWarning
 from mbmap.engine.structure import Body, ModuleStructure
 
-from .schema import Parameter, body_mass_properties
+from .schema import LINK_DATA_ONLY, Parameter, body_mass_properties
 
 
 class ModuleType:
@@ -93,5 +95,9 @@ class ModuleType:
 
     @staticmethod
     def body(values: dict, prefix: str, label: str, sketch=(), radius=0.04) -> Body:
+        """The body whose ten parameters start with `prefix`; the housing has no mass when
+        the module's link_data_only switch is set."""
+        if prefix == "housing" and values.get(LINK_DATA_ONLY) == 1.0:
+            return Body(label, 0.0, np.zeros(3), np.zeros((3, 3)), sketch=sketch, radius=radius)
         mass, com, inertia = body_mass_properties(values, prefix)
         return Body(label, mass, com, inertia, sketch=sketch, radius=radius)

@@ -33,9 +33,14 @@ def markdown() -> str:
              "the module's own geometry by `docs/make_module_figures.py`.", "",
              "> **Default masses.** Every body of every module, housings and rotors included, "
              "carries a default mass and inertia (listed under *Bodies* per module) so that a "
-             "new robot has plausible dynamics. When you enter published link data, set the "
-             "mass and inertia of every body your data does not describe to zero — otherwise "
-             "the default housing and rotor masses are added to your links.", ""]
+             "new robot has plausible dynamics. When you enter published link data, set "
+             "`link_data_only` = 1 on every module with a housing (prismatic, base_revolute, "
+             "elbow_revolute, knuckle, wrist): the housing, welded to the module's input, then "
+             "carries no mass, and the moving bodies hold exactly the data you enter for them. "
+             "Enter every moving body your data describes, and set any moving body it does not "
+             "describe to zero — otherwise its default mass is added to your links. The "
+             "spherical shoulder's legs share leg 1's arc angles and link data unless "
+             "`own_legs` = 1 gives legs 2 and 3 their own.", ""]
     for cls in all_types().values():
         lines += [f"## {cls.number} {cls.name} — {cls.title} ({cls.dof} DOF)", "", cls.description, ""]
         if cls.presets:

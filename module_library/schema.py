@@ -75,6 +75,19 @@ def body_parameters(prefix: str, label: str, mass: float, com, inertia) -> list[
     return p
 
 
+LINK_DATA_ONLY = "link_data_only"
+
+
+def housing_parameters(mass: float, com, inertia) -> list[Parameter]:
+    """The housing's ten body parameters (a body welded to the module's input) and the
+    module's `link_data_only` switch, which leaves the housing without mass."""
+    return [*body_parameters("housing", "Housing", mass, com, inertia),
+            Parameter(LINK_DATA_ONLY, "", 0.0, 0.0, 1.0, "1: link data only, the housing "
+                      "carries no mass (its parameters are ignored), so the moving bodies hold "
+                      "exactly the published link data entered for them; 0: the housing's mass "
+                      "properties count (the default, which older files mean)", choices=(0.0, 1.0))]
+
+
 def body_mass_properties(values: dict, prefix: str):
     """(mass, com (3,), inertia (3, 3)) from the ten body parameters."""
     g = lambda k: values[f"{prefix}_{k}"]  # noqa: E731

@@ -15,7 +15,7 @@ from mbmap.engine.rotations import euler_xyz, rot_x
 from mbmap.engine.structure import Frame, Joint, ModuleStructure
 
 from .module_type import ModuleType
-from .schema import Parameter, angle, body_parameters, joint_limits, length, tube
+from .schema import Parameter, angle, body_parameters, housing_parameters, joint_limits, length, tube
 
 # Elbow-type joint frame: axis along input y, x along input z when the joint angle is -90°.
 R_ELBOW = rot_x(-math.pi / 2)
@@ -70,7 +70,7 @@ class Prismatic(ModuleType):
         length("stroke_min", 0.0, "Lower stroke limit"),
         length("stroke_max", 0.5, "Upper stroke limit"),
         length("out_z", 0.1, "Output origin on the slider, along d from the slider frame"),
-        *body_parameters("housing", "Housing", *_housing((0, 0, 0), (0, 0, 0.6))),
+        *housing_parameters(*_housing((0, 0, 0), (0, 0, 0.6))),
         *body_parameters("slider", "Slider", *tube((0, 0, 0), (0, 0, 0.1), radius=0.03)),
     )
 
@@ -102,7 +102,7 @@ class BaseRevolute(ModuleType):
         length("h_j", 0.2, "Joint height on the input z axis", 0.0),
         length("h_out", 0.15, "Output height above the joint, along the rotor z"),
         *joint_limits("q", "Turntable", -170.0, 170.0),
-        *body_parameters("housing", "Housing", *_housing((0, 0, 0), (0, 0, 0.2))),
+        *housing_parameters(*_housing((0, 0, 0), (0, 0, 0.2))),
         *body_parameters("rotor", "Rotor", *tube((0, 0, 0), (0, 0, 0.15), radius=0.08, end_mass=4.0)),
     )
 
@@ -125,7 +125,7 @@ class ElbowRevolute(ModuleType):
         length("L_out", 0.4, "Arm length: output origin along the rotor x", 0.0),
         angle("phi0", -90.0, "Joint offset added to the joint angle; -90° makes q = 0 point the arm along the input z"),
         *joint_limits("q", "Elbow", -150.0, 150.0),
-        *body_parameters("housing", "Housing", *_housing((0, 0, 0), (0, 0, 0.1))),
+        *housing_parameters(*_housing((0, 0, 0), (0, 0, 0.1))),
         *body_parameters("arm", "Arm", *tube((0, 0, 0), (0.4, 0, 0), end_mass=3.0)),
     )
 
@@ -151,7 +151,7 @@ class Knuckle(ModuleType):
         angle("phi0", -90.0, "First joint offset; -90° makes q = 0 point the yoke along the input z"),
         *joint_limits("q1", "Pitch", -120.0, 120.0),
         *joint_limits("q2", "Yaw", -120.0, 120.0),
-        *body_parameters("housing", "Housing", *_housing((0, 0, 0), (0, 0, 0.08))),
+        *housing_parameters(*_housing((0, 0, 0), (0, 0, 0.08))),
         *body_parameters("yoke", "Yoke", *tube((0, 0, 0), (0.05, 0, 0), end_mass=1.5)),
         *body_parameters("distal", "Distal link", *tube((0, 0, 0), (0.15, 0, 0), end_mass=1.5)),
     )
@@ -184,7 +184,7 @@ class Wrist(ModuleType):
         *joint_limits("q1", "Axis 1", -180.0, 180.0),
         *joint_limits("q2", "Axis 2", -120.0, 120.0),
         *joint_limits("q3", "Axis 3", -270.0, 270.0),
-        *body_parameters("housing", "Housing", *_housing((0, 0, 0), (0, 0, 0.05))),
+        *housing_parameters(*_housing((0, 0, 0), (0, 0, 0.05))),
         *body_parameters("body1", "Roll body", *tube((0, 0, -0.05), (0, 0, 0), radius=0.05, end_mass=1.0)),
         *body_parameters("body2", "Pitch body", *tube((0, 0, -0.03), (0, 0, 0.03), radius=0.04, end_mass=0.5)),
         *body_parameters("body3", "Flange", *tube((0, 0, 0), (0, 0, 0.08), radius=0.03)),

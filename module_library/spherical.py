@@ -11,7 +11,9 @@ At q = 0 the platform frame (the output) is parallel to the input frame: the act
 offsets are computed from the legs' inverse kinematics at that home pose. The tree runs through
 leg 1 to the platform; legs 2 and 3 are cut at their platform joints and closed by axis
 coincidence (two equations each). `branch_i` picks each leg's elbow: w_i on the +(u_i × v_i)
-side (+1) or the other (-1).
+side (+1) or the other (-1). The legs share leg 1's arc angles and arc link parameters unless
+`own_legs` = 1 gives legs 2 and 3 their own (alpha1_2, distal_3_mass, ...). The closure starts
+from spherical_assembly (batched: platform orientation, then each leg in closed form).
 """
 from __future__ import annotations
 
@@ -81,8 +83,21 @@ class SphericalParallel(ModuleType):
           for i in (1, 2, 3)),
         *(angle(f"q{i}_{b}", s * 60.0, f"Leg {i} base joint: {'lower' if s < 0 else 'upper'} limit")
           for i in (1, 2, 3) for b, s in (("min", -1), ("max", 1))),
-        *body_parameters("proximal", "Each proximal arc link", *_arc_mass(math.pi / 2)),
-        *body_parameters("distal", "Each distal arc link", *_arc_mass(math.pi / 2, mass=1.0)),
+        *body_parameters("proximal", "Each proximal arc link (leg 1's when own_legs = 1)",
+                         *_arc_mass(math.pi / 2)),
+        *body_parameters("distal", "Each distal arc link (leg 1's when own_legs = 1)",
+                         *_arc_mass(math.pi / 2, mass=1.0)),
+        Parameter("own_legs", "", 0.0, 0.0, 1.0, "Legs 2 and 3: 0 the same arc angles and arc "
+                  "link parameters as leg 1 (alpha1, alpha2, proximal_*, distal_*; the default, "
+                  "which older files mean), 1 their own (alpha1_2, alpha2_2, proximal_2_*, ...: "
+                  "asymmetric legs)", choices=(0.0, 1.0)),
+        *(p for i in (2, 3) for p in (
+            angle(f"alpha1_{i}", 90.0, f"Leg {i}'s proximal arc angle (own_legs = 1)", 1.0, 179.0),
+            angle(f"alpha2_{i}", 90.0, f"Leg {i}'s distal arc angle (own_legs = 1)", 1.0, 179.0),
+            *body_parameters(f"proximal_{i}", f"Leg {i}'s proximal arc link (own_legs = 1)",
+                             *_arc_mass(math.pi / 2)),
+            *body_parameters(f"distal_{i}", f"Leg {i}'s distal arc link (own_legs = 1)",
+                             *_arc_mass(math.pi / 2, mass=1.0)))),
         Parameter("platform_frame", "", 0.0, 0.0, 1.0, "Frame of the platform's mass "
                   "properties: 1 the module's output frame O (set this to enter a platform's "
                   "data as a designer has it), 0 the platform body frame (leg 1's platform-"
@@ -92,9 +107,17 @@ class SphericalParallel(ModuleType):
                          (0, 0, 0), np.diag([0.004, 0.004, 0.006])),
     )
 
+    @staticmethod
+    def leg_prefix(v, i: int, what: str) -> str:
+        """The parameter name (or body-parameter prefix) `what` of leg i (1..3): leg 1's
+        unless own_legs = 1 gives legs 2 and 3 their own."""
+        return f"{what}_{i}" if i > 1 and v.get("own_legs", 0.0) == 1.0 else what
+
     @classmethod
     def structure(cls, v, name):
-        beta, gamma, a1, a2 = v["beta"], v["gamma"], v["alpha1"], v["alpha2"]
+        beta, gamma = v["beta"], v["gamma"]
+        a1 = [v[cls.leg_prefix(v, i, "alpha1")] for i in (1, 2, 3)]
+        a2 = [v[cls.leg_prefix(v, i, "alpha2")] for i in (1, 2, 3)]
         centre = np.array([0.0, 0.0, v["h"]])
         R_base = [rot_z(2 * math.pi * i / 3) @ rot_y(beta) for i in range(3)]
         R_plat = [rot_z(2 * math.pi * (i + 1) / 3) @ rot_y(gamma) for i in range(3)]
@@ -102,19 +125,24 @@ class SphericalParallel(ModuleType):
         theta, phi = [], []
         for i in range(3):
             u, vv = R_base[i] @ E_Z, R_plat[i] @ E_Z
-            w = _leg_ik(u, vv, a1, a2, v[f"branch_{i + 1}"])
+            w = _leg_ik(u, vv, a1[i], a2[i], v[f"branch_{i + 1}"])
             wj = R_base[i].T @ w
             th = _angle_about_z(wj[0], wj[1])
             R_prox = R_base[i] @ rot_z(th)
-            ve = rot_x(a1).T @ R_prox.T @ vv
+            ve = rot_x(a1[i]).T @ R_prox.T @ vv
             theta.append(th)
             phi.append(_angle_about_z(ve[0], ve[1]))
-        R_dist1 = R_base[0] @ rot_z(theta[0]) @ rot_x(a1) @ rot_z(phi[0])
-        Rz_p = (R_dist1 @ rot_x(a2)).T @ R_plat[0]
+        R_dist1 = R_base[0] @ rot_z(theta[0]) @ rot_x(a1[0]) @ rot_z(phi[0])
+        Rz_p = (R_dist1 @ rot_x(a2[0])).T @ R_plat[0]
         phi_p = math.atan2(Rz_p[1, 0], Rz_p[0, 0])
 
-        prox = lambda i: cls.body(v, "proximal", f"proximal {i}", sketch=_arc_points(a1), radius=0.015)  # noqa: E731
-        dist = lambda i: cls.body(v, "distal", f"distal {i}", sketch=_arc_points(a2), radius=0.015)  # noqa: E731
+        def prox(i):
+            return cls.body(v, cls.leg_prefix(v, i, "proximal"), f"proximal {i}",
+                            sketch=_arc_points(a1[i - 1]), radius=0.015)
+
+        def dist(i):
+            return cls.body(v, cls.leg_prefix(v, i, "distal"), f"distal {i}",
+                            sketch=_arc_points(a2[i - 1]), radius=0.015)
         # Platform body frame = leg 1's platform-joint frame; platform axes in that frame.
         v_in_body = [R_plat[0].T @ (R_plat[i] @ E_Z) for i in range(3)]
         plat_sketch = [tuple(ARC_RADIUS * x) for x in v_in_body] + [tuple(ARC_RADIUS * v_in_body[0])]
@@ -129,21 +157,20 @@ class SphericalParallel(ModuleType):
         joints = [
             Joint("base1", "revolute", -1, centre, R_base[0], active=True, offset=theta[0],
                   lower=lim(1)[0], upper=lim(1)[1]),
-            Joint("elbow1", "revolute", 0, (0, 0, 0), rot_x(a1)),
-            Joint("platform1", "revolute", 1, (0, 0, 0), rot_x(a2)),
+            Joint("elbow1", "revolute", 0, (0, 0, 0), rot_x(a1[0])),
+            Joint("platform1", "revolute", 1, (0, 0, 0), rot_x(a2[0])),
             Joint("base2", "revolute", -1, centre, R_base[1], active=True, offset=theta[1],
                   lower=lim(2)[0], upper=lim(2)[1]),
-            Joint("elbow2", "revolute", 3, (0, 0, 0), rot_x(a1)),
+            Joint("elbow2", "revolute", 3, (0, 0, 0), rot_x(a1[1])),
             Joint("base3", "revolute", -1, centre, R_base[2], active=True, offset=theta[2],
                   lower=lim(3)[0], upper=lim(3)[1]),
-            Joint("elbow3", "revolute", 5, (0, 0, 0), rot_x(a1)),
+            Joint("elbow3", "revolute", 5, (0, 0, 0), rot_x(a1[2])),
         ]
-        axis_in_distal = tuple(rot_x(a2) @ E_Z)
-        cuts = [Cut("platform2", "axis", 4, axis_in_distal, 2, v_in_body[1]),
-                Cut("platform3", "axis", 6, axis_in_distal, 2, v_in_body[2])]
+        cuts = [Cut("platform2", "axis", 4, tuple(rot_x(a2[1]) @ E_Z), 2, v_in_body[1]),
+                Cut("platform3", "axis", 6, tuple(rot_x(a2[2]) @ E_Z), 2, v_in_body[2])]
         # passive order: elbow1, platform1, elbow2, elbow3 (joint order)
         home = (np.zeros(3), np.array([phi[0], phi_p, phi[1], phi[2]]))
         output = Frame(2, p_out, R_out)
         legs = SphericalLegs(np.array(R_base), np.array(theta), np.array([R @ E_Z for R in R_plat]),
-                             R_plat[0], a1, a2, home[1])
+                             R_plat[0], np.array(a1), np.array(a2), home[1])
         return ModuleStructure(name, bodies, joints, output, cuts, legs.assemble, home=home)

@@ -84,27 +84,27 @@ class SphericalLegs:
     """The geometry of the three legs. R_base (3, 3, 3): leg i's base-joint frame in I (its z
     the actuated axis u_i) before the joint turns; theta (3,) the actuated joints' offsets [rad];
     p (3, 3) the platform axes in O; R_plat1 (3, 3) leg 1's platform-joint frame (the platform
-    body frame) in O; alpha1, alpha2 the arc angles [rad]; home_passive (4,) the passive angles
+    body frame) in O; alpha1, alpha2 (3,) each leg's arc angles [rad]; home_passive (4,) the passive angles
     at home (elbow 1, platform 1, elbow 2, elbow 3) [rad]."""
 
     R_base: np.ndarray
     theta: np.ndarray
     p: np.ndarray
     R_plat1: np.ndarray
-    alpha1: float
-    alpha2: float
+    alpha1: np.ndarray
+    alpha2: np.ndarray
     home_passive: np.ndarray
 
     def elbow_frames(self, qa):
         """Each leg's elbow-joint frame before the elbow turns, in I (n, 3, 3, 3); its z is the
         elbow axis w_i. qa (n, 3) the actuated coordinates [rad]."""
-        return self.R_base @ _rz(qa + self.theta) @ rot_x(self.alpha1)
+        return self.R_base @ _rz(qa + self.theta) @ np.array([rot_x(a) for a in self.alpha1])
 
     def elbow_axes(self, qa):
         """Each leg's elbow axis w_i in I (n, 3, 3) for actuated coordinates qa (n, 3):
         w = R_base Rz(q + theta) (0, −sin alpha1, cos alpha1)."""
         ang = qa + self.theta
-        sa, ca = np.sin(self.alpha1), np.cos(self.alpha1)
+        sa, ca = np.sin(self.alpha1)[:, None], np.cos(self.alpha1)[:, None]
         Rb = self.R_base
         return (np.sin(ang)[..., None] * (sa * Rb[:, :, 0]) - np.cos(ang)[..., None] * (sa * Rb[:, :, 1])
                 + ca * Rb[:, :, 2])
@@ -148,7 +148,7 @@ class SphericalLegs:
         E = self.elbow_frames(qa)                                          # (n, 3, 3, 3)
         v = np.einsum("nij,lj->nli", R, self.p)
         elbow = _about_z(np.einsum("nlji,nlj->nli", E, v))                 # (n, 3)
-        distal1_end = E[:, 0] @ _rz(elbow[:, 0]) @ rot_x(self.alpha2)
+        distal1_end = E[:, 0] @ _rz(elbow[:, 0]) @ rot_x(self.alpha2[0])
         M = np.swapaxes(distal1_end, 1, 2) @ R @ self.R_plat1               # Rz(platform 1)
         plat = np.arctan2(M[:, 1, 0], M[:, 0, 0])
         out = np.stack([elbow[:, 0], plat, elbow[:, 1], elbow[:, 2]], axis=1)

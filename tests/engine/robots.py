@@ -1,11 +1,15 @@
 """Robots and motions shared by the engine tests: one robot per library module (the module in
 a small chain), random smooth trajectories, consistent random base motion and payloads."""
+from dataclasses import replace
+
 import numpy as np
 
 from mbmap.engine.base_motion import BaseMotion
 from mbmap.engine.model import PRISMATIC, Payload
 from mbmap.module_library import RobotSpec
 from mbmap.module_library.catalog import t3_776
+from mbmap.module_library.schema import body_values
+from mbmap.module_library.spherical import _arc_mass
 
 CHAINS = {"constant_link": "2 0 3", "prismatic": "1 3", "base_revolute": "2 3",
           "elbow_revolute": "3 3", "knuckle": "2 4", "wrist": "2 5",
@@ -13,11 +17,34 @@ CHAINS = {"constant_link": "2 0 3", "prismatic": "1 3", "base_revolute": "2 3",
           "spherical_parallel": "2 9"}
 
 
+def _asymmetric_spherical() -> dict:
+    """Spherical shoulder parameters with three different legs (own_legs = 1): each leg's arc
+    angles, and thin-arc mass properties of its own mass, with a shifted centre of mass."""
+    alphas = {1: (88.0, 93.0), 2: (80.0, 100.0), 3: (97.0, 85.0)}
+    masses = {1: (1.2, 1.0), 2: (2.0, 0.4), 3: (0.7, 1.6)}
+    out = {"own_legs": 1.0}
+    for i in (1, 2, 3):
+        tag = "" if i == 1 else f"_{i}"
+        for k, link in enumerate(("proximal", "distal")):
+            a = np.radians(alphas[i][k])
+            out[f"alpha{k + 1}{tag}"] = a
+            mass, com, inertia = _arc_mass(a, mass=masses[i][k])
+            out.update(body_values(f"{link}{tag}", mass, com + 0.01 * np.array([i, -k, 1.0]),
+                                   inertia))
+    return out
+
+
 def robot(name: str) -> RobotSpec:
-    return t3_776() if name == "t3_776" else RobotSpec.from_sequence(CHAINS[name])
+    if name == "t3_776":
+        return t3_776()
+    if name == "spherical_asymmetric":
+        spec = RobotSpec.from_sequence("2 9")
+        sph = replace(spec.modules[1], params=_asymmetric_spherical())
+        return replace(spec, modules=(spec.modules[0], sph))
+    return RobotSpec.from_sequence(CHAINS[name])
 
 
-ALL = [*CHAINS, "t3_776"]
+ALL = [*CHAINS, "spherical_asymmetric", "t3_776"]
 
 
 def smooth_motion(model, t, rng, amplitude=0.3):

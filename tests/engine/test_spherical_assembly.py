@@ -18,6 +18,8 @@ GEOMETRIES = [
      "alpha2": np.radians(100.0)},
     {"beta": np.radians(50.0), "gamma": np.radians(45.0), "alpha1": np.radians(80.0),
      "alpha2": np.radians(85.0), "branch_3": -1.0},
+    {"own_legs": 1.0, "alpha1_2": np.radians(80.0), "alpha2_2": np.radians(100.0),
+     "alpha1_3": np.radians(97.0), "alpha2_3": np.radians(85.0)},
 ]
 
 
@@ -32,7 +34,7 @@ def _path_following(model, qa):
     return q[:, 3:]
 
 
-def _random_smooth(rng, n, centre_spread=0.6, amplitude=0.35):
+def _random_smooth(rng, n, centre_spread=0.45, amplitude=0.35):
     t = np.linspace(0.0, 1.0, n)[:, None]
     centre = rng.uniform(-centre_spread, centre_spread, 3)
     w, ph = rng.uniform(1.0, 6.0, (2, 3)), rng.uniform(0, 2 * np.pi, (2, 3))
