@@ -15,6 +15,7 @@ import tempfile
 import numpy as np
 
 from mbmap.engine import trajectory as traj_lib
+from mbmap.engine.base_motion import FIELDS as BASE_FIELDS
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.module_library import presets as _presets
 from mbmap.projects import csv_io, h5file
@@ -90,11 +91,11 @@ def base_motion_at(base_motion, n_samples: int, idx=None):
     indexed by the preview's `idx`."""
     if base_motion is None or base_motion.is_still:
         return None
-    sampled = [np.ndim(getattr(base_motion, k)) > 1 for k in ("omega", "omega_dot", "accel", "velocity")]
+    sampled = [np.ndim(getattr(base_motion, k)) > 1 for k in BASE_FIELDS]
     if idx is None or not any(sampled):
         return base_motion      # the robot's own: the model carries it, no override
     parts = {}
-    for k in ("omega", "omega_dot", "accel", "velocity"):
+    for k in BASE_FIELDS:
         arr = np.asarray(getattr(base_motion, k), dtype=float)
         parts[k] = arr if arr.shape == (3,) else arr[idx]
     return type(base_motion)(**parts)

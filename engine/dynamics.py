@@ -41,19 +41,26 @@ def check_motion(model: Model, q, qd, qdd):
 
 def base_frame_motion(model: Model, base: BaseMotion | None, n: int, *, velocities=False,
                       gravity=True):
-    """Base-frame ω, ω̇, a − g (and v) as (3, n) arrays in the first module's input frame."""
-    RT = model.base_rotation.T
+    """Base-frame ω, ω̇, a − g (and v) as (3, n) arrays in the first module's input frame: the
+    world-frame vectors turned by the base placement, and per sample by the platform's
+    orientation when the base motion has one (BaseMotion.orientation)."""
     g = model.gravity if gravity else np.zeros(3)
-    if base is None or base.is_still:
-        a0 = np.repeat((RT @ -g)[:, None], n, axis=1)
+    R_platform = None if base is None else base.platform_rotation(n)
+    if R_platform is None:
+        RT = model.base_rotation.T
+        to_base = lambda x: RT @ x.T  # noqa: E731    x (n, 3) in W -> (3, n)
+    else:
+        RT_n = np.swapaxes(R_platform @ model.base_rotation, 1, 2)
+        to_base = lambda x: np.einsum("nij,nj->in", RT_n, np.broadcast_to(x, (n, 3)))  # noqa: E731
+    if base is None or base.is_fixed:
+        a0 = to_base(np.broadcast_to(-g, (n, 3)))
         if not velocities:     # a base that does not turn: the passes skip its terms
             return None, None, a0, None
         zero = np.zeros((3, n))
         return zero, zero, a0, zero
     w, wd, acc, vel = base.sampled(n)
-    a0 = RT @ (acc - g).T
-    v0 = RT @ vel.T if velocities else None
-    return RT @ w.T, RT @ wd.T, a0, v0
+    v0 = to_base(vel) if velocities else None
+    return to_base(w), to_base(wd), to_base(acc - g), v0
 
 
 def actuator_efforts(model: Model, tau_rigid, qd, qdd):

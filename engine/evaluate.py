@@ -81,13 +81,14 @@ def joint_units(model: Model) -> list[str]:
             for b in model.coord_body[: model.n_active]]
 
 
-def _energies(model: Model, motion, R, p, base_v, base_w, f_in, n_in):
-    """Kinetic, potential energy and the powers of gravity, base and tool wrench, each (n,)."""
+def _energies(model: Model, motion, R, p, base_v, base_w, f_in, n_in, g):
+    """Kinetic, potential energy and the powers of gravity, base and tool wrench, each (n,);
+    g (n, 3) gravity in the frame of the body poses R, p (the world frame with the base as
+    placed, turned back per sample by a turned platform: base_gravity)."""
     n = R.shape[0]
     ke = np.zeros(n)
     pe = np.zeros(n)
     pg = np.zeros(n)
-    g = model.gravity
     for b in range(model.n_bodies):
         m, c, I = model.mass[b], model.com[b], model.inertia[b]
         if m == 0 and not np.any(I):
@@ -95,9 +96,9 @@ def _energies(model: Model, motion, R, p, base_v, base_w, f_in, n_in):
         w, v = motion.w[b], motion.v[b]
         vc = v + np.cross(w.T, c).T                         # (3, n) body frame
         ke += 0.5 * m * np.einsum("in,in->n", vc, vc) + 0.5 * np.einsum("in,ij,jn->n", w, I, w)
-        g_b = np.einsum("nji,j->in", R[:, b], g)             # gravity in the body frame
+        g_b = np.einsum("nji,nj->in", R[:, b], g)            # gravity in the body frame
         pg += m * np.einsum("in,in->n", g_b, vc)
-        pe -= m * (p[:, b] + R[:, b] @ c) @ g
+        pe -= m * np.einsum("ni,ni->n", p[:, b] + R[:, b] @ c, g)
     tb = model.tool_body
     fe = model.tool_rotation @ model.tool_force
     ne = model.tool_rotation @ model.tool_moment
@@ -106,6 +107,16 @@ def _energies(model: Model, motion, R, p, base_v, base_w, f_in, n_in):
     p_tool = fe @ v_tool + ne @ w
     p_base = np.einsum("ni,in->n", f_in[:, 0], base_v) + np.einsum("ni,in->n", n_in[:, 0], base_w)
     return ke, pe, pg, p_base, p_tool
+
+
+def base_gravity(model: Model, base: BaseMotion | None, sl: slice, n_total: int) -> np.ndarray:
+    """Gravity (n, 3) [m/s²] for the samples sl in the world frame of the robot as placed: the
+    model's, turned into the platform by R_platformᵀ where the base motion turns it."""
+    n = sl.stop - sl.start
+    R_platform = None if base is None else base.slice(sl.start, sl.stop, n_total).platform_rotation(n)
+    if R_platform is None:
+        return np.broadcast_to(model.gravity, (n, 3))
+    return np.einsum("nji,j->ni", R_platform, model.gravity)
 
 
 def evaluate_chunks(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *,
@@ -148,7 +159,8 @@ def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *
         R_tool, p_tool = tool_pose(model, R, p)
         motion = out["motion"]
         ke, pe, pg, pb, pt = _energies(model, motion, R, p, out["base_velocity"],
-                                       out["base_omega"], out["f_in"], out["n_in"])
+                                       out["base_omega"], out["f_in"], out["n_in"],
+                                       base_gravity(model, base, sl, len(t)))
         na = model.n_active
         res = {
             "time": t[sl], "q": q[sl], "qd": qd[sl], "qdd": qdd[sl],

@@ -10,7 +10,9 @@ those names, columns are matched by name; otherwise they are taken in order. Mis
 come from differentiation (engine.trajectory.from_samples). The base's sampled motion may come
 along, in the world frame at the base placement, each as three columns `FIELD:x`, `FIELD:y`,
 `FIELD:z` (all three or none): `base_omega [rad/s]`, `base_omega_dot [rad/s^2]`,
-`base_accel [m/s^2]`, `base_velocity [m/s]` (trajectory_spec's "samples" parameters).
+`base_accel [m/s^2]`, `base_velocity [m/s]`, and `base_orientation [rad]` (X-Y-Z Euler angles
+of the platform the base stands on, in the world, so that gravity stays fixed in the world
+while the base turns) (trajectory_spec's "samples" parameters).
 
 Export (`write_result_csv`, `export_result_csv`): `time [s]` then every stored array
 flattened, one column per element, named `field:label.label [unit]`, e.g.
@@ -37,7 +39,8 @@ from .trajectory_spec import BASE_FIELDS, TrajectorySpec
 _UNITS = {"t": {"s"}, "q": {"rad", "m"}, "qd": {"rad/s", "m/s"},
           "qdd": {"rad/s^2", "m/s^2", "rad/s2", "m/s2", "rad/s²", "m/s²"},
           "base_omega": {"rad/s"}, "base_omega_dot": {"rad/s^2", "rad/s2", "rad/s²"},
-          "base_accel": {"m/s^2", "m/s2", "m/s²"}, "base_velocity": {"m/s"}}
+          "base_accel": {"m/s^2", "m/s2", "m/s²"}, "base_velocity": {"m/s"},
+          "base_orientation": {"rad"}}
 _UNIT = re.compile(r"^(.*?)\s*\[([^\]]*)\]\s*$")
 BLOCK_ROWS = 4096
 

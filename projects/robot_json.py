@@ -31,7 +31,7 @@ MIGRATIONS: dict = {}
 _TOP = {"format", "version", "units", "name", "modules", "connections", "base", "tool",
         "base_motion", "gravity", "payload", "actuators"}
 _PLACEMENT = ("position", "euler")
-_MOTION = ("omega", "omega_dot", "accel", "velocity")
+_MOTION = ("omega", "omega_dot", "accel", "velocity", "orientation")
 _PAYLOAD = ("mass", "com", "inertia", "force", "moment")
 _ACTUATOR = ("gear_ratio", "rotor_inertia", "viscous", "coulomb", "coulomb_negative")
 _NULLABLE = {"coulomb_negative"}          # null: the same as "coulomb"

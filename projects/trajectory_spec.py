@@ -13,7 +13,9 @@ Kinds and their `params` (SI: rad or m per active joint, s, Hz; "(n,)" = one per
     samples      t (N,), q (N, n), qd (N, n) (optional), qdd (N, n) (optional), and the
                  base's sampled motion (optional, each (N, 3), world frame at the base
                  placement, engine.base_motion.BaseMotion): base_omega [rad/s],
-                 base_omega_dot [rad/s²], base_accel [m/s²], base_velocity [m/s]
+                 base_omega_dot [rad/s²], base_accel [m/s²], base_velocity [m/s],
+                 base_orientation [rad] (X-Y-Z Euler angles of the platform the base
+                 placement is fixed to, in the world: gravity stays fixed in the world)
 
 Every kind but "samples" needs exactly one of `rate` [Hz] and `n_samples`; "samples" takes
 neither. Parameters of "samples" are stored as read-only float64 arrays (datasets in the
@@ -39,10 +41,11 @@ KINDS = {
     "spline": (("times", "waypoints"), ()),
     "sinusoid": (("q0", "amplitude", "frequency", "duration"), ("phase",)),
     "samples": (("t", "q"), ("qd", "qdd", "base_omega", "base_omega_dot", "base_accel",
-                             "base_velocity")),
+                             "base_velocity", "base_orientation")),
 }
 BASE_FIELDS = {"base_omega": "omega", "base_omega_dot": "omega_dot", "base_accel": "accel",
-               "base_velocity": "velocity"}        # samples parameter -> BaseMotion field
+               "base_velocity": "velocity",
+               "base_orientation": "orientation"}  # samples parameter -> BaseMotion field
 _GENERATORS = {"quintic": tr.quintic, "trapezoidal": tr.trapezoidal, "spline": tr.spline,
                "sinusoid": tr.sinusoid}
 _SCALARS = {"duration"}                 # params that must be a single number

@@ -1,4 +1,4 @@
-"""Sampled base motion (ω, ω̇, a₀, v per sample) travels with a "samples" trajectory: through a
+"""Sampled base motion (ω, ω̇, a₀, v and the platform's orientation per sample) travels with a "samples" trajectory: through a
 CSV import, the project file and `mbmap run`, identical to the Python API."""
 import numpy as np
 import pytest
@@ -16,14 +16,15 @@ def _motion(n=81):
     base = {"base_omega": np.stack([0.2 * np.sin(t), 0.1 * t, 0.5 * np.cos(t)], axis=1),
             "base_omega_dot": np.stack([0.2 * np.cos(t), 0.1 + 0 * t, -0.5 * np.sin(t)], axis=1),
             "base_accel": np.stack([np.sin(4 * t), 0.5 + 0 * t, 2 * np.cos(t)], axis=1),
-            "base_velocity": np.stack([0.1 * t, 0 * t, 0.2 + 0 * t], axis=1)}
+            "base_velocity": np.stack([0.1 * t, 0 * t, 0.2 + 0 * t], axis=1),
+            "base_orientation": np.stack([0.3 * np.sin(t), 0.2 * t, 0.1 + 0 * t], axis=1)}
     return t, q, base
 
 
 def _csv(path, t, q, base):
     head = ["time [s]", "1_base_revolute/turn [rad]", "2_elbow_revolute/pitch [rad]"]
     units = {"base_omega": "rad/s", "base_omega_dot": "rad/s^2", "base_accel": "m/s^2",
-             "base_velocity": "m/s"}
+             "base_velocity": "m/s", "base_orientation": "rad"}
     cols = [t, q[:, 0], q[:, 1]]
     for k, u in units.items():
         for i, a in enumerate("xyz"):
@@ -49,12 +50,16 @@ def test_csv_project_and_command_line_carry_sampled_base_motion(cli, tmp_path):
     model = mbmap.RobotSpec.from_sequence("2 3").build()
     traj = spec.generate(model)
     motion = BaseMotion(omega=base["base_omega"], omega_dot=base["base_omega_dot"],
-                        accel=base["base_accel"], velocity=base["base_velocity"])
+                        accel=base["base_accel"], velocity=base["base_velocity"],
+                        orientation=base["base_orientation"])
     ours = mbmap.evaluate(model, traj.t, traj.q, traj.qd, traj.qdd, motion)
     for name in ("effort", "joint_force", "base_power", "kinetic_energy"):
         np.testing.assert_array_equal(stored[name], ours[name], err_msg=name)
     still = mbmap.evaluate(model, traj.t, traj.q, traj.qd, traj.qdd)
     assert np.abs(still["effort"] - ours["effort"]).max() > 0.1      # it matters
+    level = mbmap.evaluate(model, traj.t, traj.q, traj.qd, traj.qdd,
+                           BaseMotion(motion.omega, motion.omega_dot, motion.accel, motion.velocity))
+    assert np.abs(level["effort"] - ours["effort"]).max() > 0.1      # and so does the turn
 
 
 def test_bad_base_samples_name_the_parameter():
