@@ -73,3 +73,4 @@ def test_the_batched_euler_rotation_is_the_scalar_one():
     ang = np.random.default_rng(1).uniform(-3, 3, (5, 3))
     for a, R in zip(ang, euler_xyz_batch(ang)):
         np.testing.assert_allclose(R, euler_xyz(a), atol=1e-15)
+

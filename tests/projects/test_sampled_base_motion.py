@@ -6,7 +6,8 @@ import pytest
 import mbmap
 from mbmap.engine.base_motion import BaseMotion
 from mbmap.engine.errors import TrajectoryError
-from mbmap.projects import h5file
+from mbmap.engine.model import Placement
+from mbmap.projects import h5file, robot_json
 from mbmap.projects.trajectory_spec import TrajectorySpec
 
 
@@ -68,3 +69,18 @@ def test_bad_base_samples_name_the_parameter():
     model = mbmap.RobotSpec.from_sequence("2 3").build()
     with pytest.raises(TrajectoryError, match=r"'base_omega' must have shape \(81, 3\)"):
         spec.generate(model)
+
+
+def test_a_constant_platform_tilt_is_a_tilted_base_placement_and_survives_json():
+    tilt = (0.4, -0.3, 1.1)
+    T = np.linspace(0.0, 1.0, 51)
+    q = 0.4 * np.sin(np.outer(T, [1.0, 2.0, 3.0, 1.5]))
+    qd, qdd = np.cos(q), -q
+    modules = (mbmap.ModuleSpec("elbow_revolute"), mbmap.ModuleSpec("wrist"))
+    placed = mbmap.RobotSpec(modules, base=Placement(euler=tilt)).build()
+    on_platform = mbmap.RobotSpec(modules, base_motion=BaseMotion(orientation=tilt))
+    again = robot_json.loads(robot_json.dumps(on_platform))
+    assert tuple(again.base_motion.orientation) == tilt
+    a = mbmap.evaluate(placed, T, q, qd, qdd)["effort"]
+    b = mbmap.evaluate(again.build(), T, q, qd, qdd)["effort"]
+    np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max())
