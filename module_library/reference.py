@@ -48,7 +48,7 @@ def markdown() -> str:
         lines += ["| parameter | default | bounds | description |", "|---|---|---|---|"]
         bodies = []
         for p in cls.parameters:
-            if p.group == "kinematic":
+            if p.group == "kinematic" or p.choices:      # switches of the dynamics too
                 lines.append(f"| `{p.name}` | {_value(p)} | {_bounds(p)} | {p.description} |")
             elif p.name.endswith("_mass"):
                 bodies.append(f"`{p.name[:-5]}` ({p.description.split(':')[0]}, default {p.default:.3g} kg)")

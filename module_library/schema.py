@@ -82,10 +82,11 @@ def housing_parameters(mass: float, com, inertia) -> list[Parameter]:
     """The housing's ten body parameters (a body welded to the module's input) and the
     module's `link_data_only` switch, which leaves the housing without mass."""
     return [*body_parameters("housing", "Housing", mass, com, inertia),
-            Parameter(LINK_DATA_ONLY, "", 0.0, 0.0, 1.0, "1: link data only, the housing "
-                      "carries no mass (its parameters are ignored), so the moving bodies hold "
-                      "exactly the published link data entered for them; 0: the housing's mass "
-                      "properties count (the default, which older files mean)", choices=(0.0, 1.0))]
+            Parameter(LINK_DATA_ONLY, "", 0.0, 0.0, 1.0, "Housing: link data only — 1: the "
+                      "housing carries no mass (its parameters are ignored), so the moving bodies "
+                      "hold exactly the published link data entered for them; 0: the housing's "
+                      "mass properties count (the default, which older files mean)", DYNAMIC,
+                      choices=(0.0, 1.0))]
 
 
 def body_mass_properties(values: dict, prefix: str):
