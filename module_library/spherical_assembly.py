@@ -116,10 +116,11 @@ class SphericalLegs:
         at qa until every |F| <= TOL (or MAX_ITER more)."""
         cos2 = np.cos(self.alpha2)
         err = np.full(len(qa), np.inf)
+        w_final = self.elbow_axes(qa)
         for it in range(steps + MAX_ITER):
             if it >= steps and err.max(initial=0.0) <= TOL:
                 break
-            w = self.elbow_axes(qa * min(1.0, (it + 1) / steps))
+            w = w_final if it + 1 >= steps else self.elbow_axes(qa * ((it + 1) / steps))
             v = np.einsum("nij,lj->nli", R, self.p)
             F = np.einsum("nli,nli->nl", w, v) - cos2
             err = np.abs(F).max(axis=1)
