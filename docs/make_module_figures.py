@@ -4,8 +4,10 @@ docs/figures/module_<number>_<name>.png, referenced by docs/modules.md.
 Each figure shows the module at its reference pose (active joints at the middle of their
 ranges, passive joints from the closure): every body's sketch and frame (x red, y green,
 z blue), the input frame I and the output frame O, every joint (filled: active, open:
-passive) with a curved arrow for the positive sense of its coordinate, and for each loop cut
-its two sides (a, b). Planar modules are drawn in their plane, the input frame's x–z plane
+passive) with a curved arrow for the positive sense of its coordinate, a dashed green arrow
+at each joint for every length parameter that places it (where the joint goes as the parameter
+grows: e.g. which side a positive f_y puts the bell-crank pivot), and for each loop cut its two
+sides (a, b). Planar modules are drawn in their plane, the input frame's x–z plane
 seen from −y (x to the right, z up, y into the page, so a positive turn about +y is
 clockwise); the others in an oblique view.
 
@@ -109,6 +111,35 @@ def draw_turn(painter, view, R, p, radius, colour):
     _arrow_head(painter, pts[-1], pts[-3], 9.0)
 
 
+def offset_senses(cls, st, moved) -> list:
+    """Per body, [(length parameter, unit direction (3,) in the parent body's frame)]: where the
+    body's joint goes when the parameter grows (rebuild and compare, as the frames table)."""
+    base = cls.defaults()
+    out = [[] for _ in st.bodies]
+    for b, names in enumerate(moved):
+        for name in names:
+            p = next(x for x in cls.parameters if x.name == name)
+            if p.unit != "m":
+                continue
+            step = 0.01 if base[name] + 0.01 <= p.upper else -0.01
+            d = (cls.build({name: base[name] + step}).joints[b].position - st.joints[b].position) / step
+            if np.linalg.norm(d) > 1e-6:
+                out[b].append((name, d / np.linalg.norm(d)))
+    return out
+
+
+def draw_offset(painter, view, origin, direction, length, label):
+    """A dashed arrow from origin (3,) along direction (3,): the positive sense of an offset."""
+    painter.setPen(QPen(QColor(0, 110, 0), 1.6, Qt.DashLine))
+    a, tip = view(origin), view(origin + length * direction)
+    painter.drawLine(a, tip)
+    painter.setPen(QPen(QColor(0, 110, 0), 1.6))
+    _arrow_head(painter, tip, a, 7.0)
+    d = tip - a
+    n = math.hypot(d.x(), d.y()) or 1.0
+    painter.drawText(tip + QPointF(14 * d.x() / n - 4 * len(label), 14 * d.y() / n + 4), f"+{label}")
+
+
 def figure(name: str) -> QImage:
     cls = lookup(name)
     spec = RobotSpec((ModuleSpec(name),))
@@ -148,9 +179,13 @@ def figure(name: str) -> QImage:
     draw_frame(painter, view, R_out, p_out, 1.4 * L, "O (output)", 3.0)
     legend = []
     moved = _moved_by(cls, cls.build())
+    senses = offset_senses(cls, cls.build(), moved)
     for b, body in enumerate(st.bodies):
         j = st.joints[b]
         draw_frame(painter, view, R[b], p[b], L, f"{b + 1}", 1.2)
+        R_parent = R[j.parent] if j.parent >= 0 else np.eye(3)
+        for k, (label, d) in enumerate(senses[b]):
+            draw_offset(painter, view, p[b], R_parent @ d, (0.9 + 0.25 * k) * L, label)
         o = view(p[b])
         if moved[b]:                    # the parameters that place this joint
             painter.setPen(QPen(QColor(90, 90, 90)))
@@ -193,7 +228,9 @@ def figure(name: str) -> QImage:
     painter.drawText(QPointF(W - 290, y), "filled: active joint, open: passive;")
     painter.drawText(QPointF(W - 290, y + 16), "purple arrow: positive sense of q;")
     painter.drawText(QPointF(W - 290, y + 32), "x red, y green, z blue;")
-    painter.drawText(QPointF(W - 290, y + 48), "grey: joint, the parameters placing it")
+    painter.drawText(QPointF(W - 290, y + 48), "grey: joint, the parameters placing it;")
+    painter.drawText(QPointF(W - 290, y + 64), "green dashed: where a joint goes as a")
+    painter.drawText(QPointF(W - 290, y + 80), "length parameter grows (its + sense)")
     painter.end()
     return img
 
