@@ -55,6 +55,7 @@ class Outcome:
     cancelled: bool = False
     seconds: float = 0.0
     generation: int = 0
+    computed: bool = True      # False: a result computed earlier (stored), not timed here
 
     @property
     def ok(self) -> bool:
@@ -63,7 +64,7 @@ class Outcome:
 
 def stored_outcome(snapshot, result) -> Outcome:
     """An Outcome for a result computed earlier (a full run, or one stored in the project)."""
-    out = Outcome(snapshot, False, result=result)
+    out = Outcome(snapshot, False, result=result, computed=False)
     try:
         out.model = snapshot.robot.build()
     except MBMAPError as exc:

@@ -12,8 +12,9 @@ from mbmap.engine.errors import MBMAPError
 from mbmap.module_library import lookup
 
 from . import bridge, edits
-from .analysis import AnalysisService, stored_outcome
+from .analysis import AnalysisService
 from .file_actions import FileActions
+from .screen import Screen
 from .status import StatusBar
 from .widgets.actuator_form import ActuatorForm
 from .widgets.analysis_panel import AnalysisPanel
@@ -27,7 +28,7 @@ from .widgets.robot_form import RobotForm
 from .widgets.summary import SummaryPanel
 from .widgets.sweep_panel import SweepPanel
 from .widgets.trajectory_editor import TrajectoryEditor, adapt_trajectory
-from .widgets.trajectory_list import Row, TrajectoryList
+from .widgets.trajectory_list import TrajectoryList
 from .widgets.view3d import RobotView
 
 LAYOUT_VERSION = 2      # bumped when docks are added: an older saved layout is not restored
@@ -45,6 +46,8 @@ class MainWindow(QMainWindow):
         self.service = AnalysisService(self)
         self.model = None           # the last model that built
         self.outcome = None         # the last outcome shown
+        self.shown = None           # the last outcome whose results the result panels show
+        self.screen = Screen(self)
         self.selection = (MODULE, 0)
         self._joints = (None, None)  # (module types, active joint names) of the last build
         self._make_panels()
@@ -274,25 +277,9 @@ class MainWindow(QMainWindow):
         if self._default_state is not None:
             self.restoreState(self._default_state, LAYOUT_VERSION)
 
-    # document -> panels
+    # document -> panels (app/screen.py)
     def _document_changed(self, snapshot):
-        robot = snapshot.robot
-        kind, index = self.selection
-        self.assembly.set_robot(robot, (kind, index))
-        self.robot_form.set_robot(robot)
-        self.actuator_form.set_robot(robot, self._joint_names(robot))
-        self.analysis_panel.set_robot(robot)
-        self.traj_editor.set_state(snapshot.trajectory, None)
-        self._refresh_editor()
-        full = self.doc.full_result(snapshot.current)
-        if full is not None:               # a full run of exactly these inputs: show it
-            self._show_outcome(stored_outcome(snapshot, full))
-        else:
-            self.service.request_preview(snapshot)
-            why = self.doc.unreadable.get(snapshot.current)
-            if why:
-                self.status.showMessage(f"The stored result cannot be read: {why}", 8000)
-        self._refresh_trajectories()
+        self.screen.document_changed(snapshot)
 
     def _joint_names(self, robot):
         """The active joints' names of `robot` (those of the last build with the same module
@@ -306,10 +293,7 @@ class MainWindow(QMainWindow):
         return self._joints[1]
 
     def _refresh_trajectories(self):
-        doc = self.doc
-        rows = [Row(name, spec.kind, *(bridge.trajectory_facts(spec) or (None, None)),
-                    doc.result_status(name)) for name, spec in doc.snapshot.trajectories]
-        self.traj_list.set_rows(rows, doc.snapshot.current)
+        self.screen.refresh_trajectories()
 
     def _selected(self, kind, index):
         self.selection = (kind, index)
@@ -396,28 +380,7 @@ class MainWindow(QMainWindow):
 
     # analysis -> panels
     def _show_outcome(self, out):
-        self.outcome = out
-        if out.model is not None:
-            self.model = out.model
-            self.analysis_panel.set_model(out.snapshot.robot, out.model)
-            if out.snapshot.trajectory == self.doc.snapshot.trajectory:
-                self.traj_editor.set_state(out.snapshot.trajectory, out.model)
-        self.problems.set_problems(out.problems)
-        self._mark_problems()
-        if out.ok:
-            label = (f"{out.snapshot.current}: "
-                     + (f"Preview ({out.result.n_samples} samples)" if out.preview
-                        else f"Full run ({out.result.n_samples} samples)"))
-            self.plots.set_result(out.result, out.model)
-            self.view3d.set_result(out.result, out.model)
-            self.summary.set_result(out.result, label)
-            self.status.info.setText(f"{label}: evaluated in {out.seconds * 1000:.0f} ms")
-        elif out.cancelled:
-            self.status.info.setText("Run cancelled; showing the previous results")
-        else:
-            self.status.info.setText("The robot or its trajectory has errors (see Problems); "
-                                     "showing the last valid results")
-        self.outcomeShown.emit(out)
+        self.screen.show_outcome(out)
 
     def run_full(self) -> bool:
         """Evaluate the whole selected trajectory in a worker thread."""
@@ -434,7 +397,7 @@ class MainWindow(QMainWindow):
         s = out.snapshot
         if out.ok:
             self.doc.results[s.current] = (s.robot, s.trajectory, out.result)
-        if s.current == self.doc.snapshot.current:
+        if s == self.doc.snapshot:
             self._show_outcome(out)
         else:
             done = "finished" if out.ok else "cancelled" if out.cancelled else "failed"

@@ -13,11 +13,12 @@ from mbmap.engine.evaluate import joint_units
 from .. import units
 from ..curves import AXIS, GROUPS, curves, default_checked
 from .plot_style import pen, style_plot
+from .stale import ShowsResults, StaleMark
 
 _KEY = Qt.ItemDataRole.UserRole
 
 
-class PlotPanel(QWidget):
+class PlotPanel(ShowsResults, QWidget):
     """`set_result(result, model)`; signal `timeChanged(t)` when the cursor is dragged;
     `set_time(t)` moves the cursor."""
 
@@ -50,6 +51,7 @@ class PlotPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(split)
+        self.stale = StaleMark(layout, (self.view, self.tree))
         self.curves = {}          # key -> Curve
         self.checked = {}         # key -> bool (kept across results)
         self.items = {}           # key -> PlotDataItem

@@ -6,11 +6,12 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QLabel, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
 from ..summary_data import summarize
+from .stale import ShowsResults, StaleMark
 
 _TIME = Qt.ItemDataRole.UserRole
 
 
-class SummaryPanel(QWidget):
+class SummaryPanel(ShowsResults, QWidget):
     """`set_result(result, label)`; double-clicking a row emits `timeRequested(t)` (its peak)."""
 
     timeRequested = Signal(float)
@@ -33,6 +34,7 @@ class SummaryPanel(QWidget):
         layout.addWidget(self.header)
         layout.addWidget(self.tree, 1)
         layout.addWidget(self.warnings)
+        self.stale = StaleMark(layout, (self.tree, self.header))
         self.tree.itemDoubleClicked.connect(self._double_clicked)
         self.summary = None
 

@@ -151,9 +151,11 @@ class TrajectoryEditor(QWidget):
 
     # showing
     def set_state(self, spec, model) -> None:
-        """Show `spec`; `model` (or None: keep the last one) gives joints and limits. Nothing is
-        redrawn when neither the spec nor the joints and their limits changed."""
-        model = model if model is not None else self.model
+        """Show `spec`; `model` gives joints and limits (None: the robot does not build, no
+        preview). Nothing is redrawn when neither the spec nor the joints and their limits
+        changed."""
+        if model is not None and model.n_active != spec.n_joints:
+            model = None        # a trajectory of another robot: no joint names, no limits
         key = (spec, None if model is None else (model.active_names, model.coord_lower[:model.n_active].tobytes(),
                                                  model.coord_upper[:model.n_active].tobytes()))
         if key == getattr(self, "_shown", None):

@@ -14,6 +14,7 @@ from PySide6.QtWidgets import (QCheckBox, QHBoxLayout, QLabel, QPushButton, QSli
                                QWidget)
 
 from ..gl_support import gl_status
+from .stale import ShowsResults, StaleMark
 
 MODULE_COLOURS = ((0.29, 0.47, 0.76, 1), (0.85, 0.51, 0.17, 1), (0.25, 0.62, 0.35, 1),
                   (0.72, 0.29, 0.29, 1), (0.49, 0.36, 0.72, 1), (0.55, 0.43, 0.27, 1))
@@ -41,7 +42,7 @@ def _body_module(model):
     return owner
 
 
-class RobotView(QWidget):
+class RobotView(ShowsResults, QWidget):
     """`set_result(result, model)`, `set_time(t)`; signal `timeChanged(t)` when the designer
     plays or scrubs."""
 
@@ -90,6 +91,7 @@ class RobotView(QWidget):
         layout.addWidget(self.canvas, 1)
         layout.addWidget(self.slider)
         layout.addLayout(controls)
+        self.stale = StaleMark(layout, (self.slider, self.label))
         self.timer = QTimer(self, interval=int(1000 / fps))
         self.timer.timeout.connect(self._tick)
         self.play.toggled.connect(self._play_toggled)

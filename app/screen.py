@@ -1,0 +1,142 @@
+"""The one path from the document to the screen.
+
+Every change of the document (edit, undo, redo, Open, New, another trajectory selected) goes
+through `Screen.document_changed`; every analysis shown goes through `Screen.show_outcome`.
+Each panel is refreshed by its own step; a step that fails is reported in Problems (stage
+"display") and the other steps still run, so no panel is left showing another robot. The
+result panels (plots, 3D view, summary) are marked "not current" as soon as the document
+changes and become current again only when a result of exactly the document's state is shown;
+while the state cannot be evaluated they stay greyed under a "Last valid result" banner.
+"""
+from __future__ import annotations
+
+from PySide6.QtCore import QObject
+
+from mbmap.engine.errors import MBMAPError
+
+from . import bridge
+from .analysis import Problem, stored_outcome
+from .widgets.trajectory_list import Row
+
+
+class Screen(QObject):
+    def __init__(self, window):
+        super().__init__(window)
+        self.w = window
+        self.display_problems = []      # Problems of the last refresh's failed steps
+        self._built = None              # (RobotSpec, model or None, error text or None)
+
+    @property
+    def result_panels(self):
+        return (self.w.plots, self.w.view3d, self.w.summary)
+
+    def build(self, robot):
+        """(model, None) of `robot`, or (None, why) when it does not build (kept for one robot)."""
+        if self._built is None or self._built[0] != robot:
+            try:
+                self._built = (robot, robot.build(), None)
+            except MBMAPError as exc:
+                self._built = (robot, None, str(exc))
+        return self._built[1], self._built[2]
+
+    def _steps(self, steps) -> list:
+        """Run each (panel name, callable); the failures as Problems."""
+        failed = []
+        for name, step in steps:
+            try:
+                step()
+            except Exception as exc:  # one panel's failure must not stop the others
+                failed.append(Problem("error", "display",
+                                      f"the {name} panel could not be refreshed: "
+                                      f"{type(exc).__name__}: {exc}"))
+        return failed
+
+    # document -> panels
+    def document_changed(self, snapshot) -> None:
+        w, doc = self.w, self.w.doc
+        robot = snapshot.robot
+        model, _ = self.build(robot)
+        names = tuple(model.active_names) if model is not None else w._joint_names(robot)
+        self.display_problems = self._steps([
+            ("assembly", lambda: w.assembly.set_robot(robot, w.selection)),
+            ("base/tool", lambda: w.robot_form.set_robot(robot)),
+            ("actuators", lambda: w.actuator_form.set_robot(robot, names)),
+            ("design analysis", lambda: w.analysis_panel.set_robot(robot, model)),
+            ("trajectory editor", lambda: w.traj_editor.set_state(snapshot.trajectory, model)),
+            ("parameters", w._refresh_editor),
+            ("trajectories", self.refresh_trajectories),
+            ("title", w._title),
+        ])
+        for panel in self.result_panels:
+            panel.set_current(False, self._whose(w.outcome))
+        if self.display_problems:
+            w.problems.set_problems(self.display_problems)
+        full = doc.full_result(snapshot.current)
+        if full is not None:               # a full run of exactly these inputs: show it
+            self.show_outcome(stored_outcome(snapshot, full))
+            return
+        w.service.request_preview(snapshot)
+        why = doc.unreadable.get(snapshot.current)
+        if why:
+            w.status.showMessage(f"The stored result cannot be read: {why}", 8000)
+
+    def refresh_trajectories(self) -> None:
+        doc = self.w.doc
+        rows = [Row(name, spec.kind, *(bridge.trajectory_facts(spec) or (None, None)),
+                    doc.result_status(name)) for name, spec in doc.snapshot.trajectories]
+        self.w.traj_list.set_rows(rows, doc.snapshot.current)
+
+    # analysis -> panels
+    def show_outcome(self, out) -> None:
+        """Show an analysis of the document's current state (one of an earlier state is only
+        announced: its panels would show another robot)."""
+        w = self.w
+        if out.snapshot != w.doc.snapshot:
+            w.status.showMessage(f"A result of an earlier state of '{out.snapshot.current}' "
+                                 "arrived and was not shown; run again to see it", 8000)
+            return
+        w.outcome = out
+        steps = []
+        if out.model is not None:
+            w.model = out.model
+            steps += [("design analysis", lambda: w.analysis_panel.set_model(out.snapshot.robot,
+                                                                             out.model)),
+                      ("trajectory editor", lambda: w.traj_editor.set_state(
+                          out.snapshot.trajectory, out.model))]
+        if out.ok:
+            label = self._whose(out)
+            steps += [("plots", lambda: self._show(w.plots, out.result, out.model)),
+                      ("3D view", lambda: self._show(w.view3d, out.result, out.model)),
+                      ("summary", lambda: self._show(w.summary, out.result, label))]
+        failed = self._steps(steps)
+        problems = list(out.problems) + self.display_problems + failed
+        self._steps([("problems", lambda: w.problems.set_problems(problems)),
+                     ("parameters", w._mark_problems)])
+        if out.ok:
+            timing = (f"evaluated in {out.seconds * 1000:.0f} ms" if out.computed
+                      else "computed earlier, stored with the project")
+            w.status.info.setText(f"{self._whose(out)}: {timing}")
+        elif out.cancelled:
+            w.status.info.setText("Run cancelled; showing the previous results")
+        else:
+            for panel in self.result_panels:
+                panel.set_current(False, self._whose(w.shown), at_once=True)
+            w.status.info.setText("The robot or its trajectory has errors (see Problems); "
+                                  "the greyed panels show the last valid result")
+        w.outcomeShown.emit(out)
+
+    def _show(self, panel, result, extra) -> None:
+        panel.set_current(False, self._whose(self.w.shown), at_once=True)   # until it succeeds
+        panel.set_result(result, extra)
+        panel.set_current(True)
+        self.w.shown = self.w.outcome
+
+    @staticmethod
+    def _whose(out) -> str:
+        """Which robot, trajectory and run a shown result belongs to."""
+        if out is None or not out.ok:
+            return ""
+        s = out.snapshot
+        run = "Preview" if out.preview else "Full run"
+        return (f"{s.current}: {run} ({out.result.n_samples} samples, "
+                f"{float(out.result['time'][-1]):.3g} s) of robot '{s.robot.name}'")

@@ -1,0 +1,36 @@
+"""Whether every panel of a MainWindow shows what the document holds: the active joint names,
+the curve keys and the number of samples, read from the panels' widgets."""
+from mbmap.app.curves import curves
+
+
+def _joints_of_curves(keys):
+    return tuple(k.split("/", 1)[1] for k in keys if k.startswith("q/"))
+
+
+def assert_consistent(w):
+    """Each result panel shows the document's current result (or is marked not current); the
+    editors follow the document's robot and trajectories."""
+    doc = w.doc
+    names = tuple(doc.robot.build().active_names)
+    out = w.outcome
+    assert out is not None and out.snapshot == doc.snapshot
+    current = [p for p in (w.plots, w.view3d, w.summary) if p.current]
+    if out.ok:
+        keys = tuple(c.key for c in curves(out.result))
+        n = out.result.n_samples
+        assert current == [w.plots, w.view3d, w.summary]
+        assert (_joints_of_curves(w.plots.curves), tuple(w.plots.curves), len(w.plots.t)) \
+            == (names, keys, n)
+        v = w.view3d
+        assert (tuple(v.model.active_names), v.slider.maximum() + 1) == (names, n)
+        s = w.summary.summary
+        assert (tuple(a[0] for a in s.actuators), s.n_samples) == (names, n)
+        assert not [p for p in w.problems.problems if p.severity == "error"]
+    else:
+        assert not current
+        assert [p for p in w.problems.problems if p.severity == "error"]
+    assert tuple(w.traj_editor.model.active_names) == names
+    assert w.traj_editor.spec == doc.snapshot.trajectory
+    assert tuple(w.actuator_form.names) == names
+    assert [r.name for r in w.traj_list.rows] == list(doc.snapshot.names)
+    assert w.traj_list.current == doc.snapshot.current
