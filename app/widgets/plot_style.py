@@ -22,3 +22,10 @@ def style_plot(plot: pg.PlotItem, left: str, bottom: str | None = None, units: s
 
 def pen(k: int, width: float = 1.6, **kw):
     return pg.mkPen(CURVE_COLOURS[k % len(CURVE_COLOURS)], width=width, **kw)
+
+
+def fit_time_axis(plot, t) -> None:
+    """Show the whole time span of `t` (N,) [s] on `plot`'s x axis (and the axes linked to it):
+    a trajectory of another duration must never be read on the old axis."""
+    if len(t):
+        plot.setXRange(float(t[0]), float(t[-1]), padding=0)

@@ -12,7 +12,7 @@ from mbmap.engine.evaluate import joint_units
 
 from .. import units
 from ..curves import AXIS, GROUPS, curves, default_checked
-from .plot_style import pen, style_plot
+from .plot_style import fit_time_axis, pen, style_plot
 from .stale import ShowsResults, StaleMark
 
 _KEY = Qt.ItemDataRole.UserRole
@@ -60,6 +60,7 @@ class PlotPanel(ShowsResults, QWidget):
         self.time = 0.0
         self.model = None
         self._structure = None
+        self._span, self._rebuilt = None, False
         self.tree.itemChanged.connect(self._tree_changed)
         self.view.scene().sigMouseMoved.connect(self._mouse_moved)
 
@@ -79,6 +80,11 @@ class PlotPanel(ShowsResults, QWidget):
             for key, item in self.items.items():
                 item.setData(self.t, self.curves[key].values)
             self._draw_limits()
+        span = (float(self.t[0]), float(self.t[-1])) if len(self.t) else None
+        if span != self._span or self._rebuilt:
+            self._span, self._rebuilt = span, False      # a zoom is kept while the span stays
+            for plot in self.plots.values():
+                fit_time_axis(plot, self.t)
         self.updated.emit()
 
     def clear(self) -> None:
@@ -177,6 +183,7 @@ class PlotPanel(ShowsResults, QWidget):
             self.hairs.append(hair)
             self.plots[g] = plot
         self._draw_limits()
+        self._rebuilt = True
 
     def _draw_limits(self):
         """Dashed lines at the position limits of the plotted joints."""

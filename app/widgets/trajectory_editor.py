@@ -17,7 +17,7 @@ from mbmap.engine.evaluate import joint_units
 
 from .. import bridge, units
 from .fields import error_label
-from .plot_style import CURVE_COLOURS, style_plot
+from .plot_style import CURVE_COLOURS, fit_time_axis, style_plot
 
 # kind -> per-joint columns (param, title, derivative or unit)
 COLUMNS = {
@@ -267,6 +267,7 @@ class TrajectoryEditor(QWidget):
                     for lim in (lo[j], up[j]):
                         if np.isfinite(lim):
                             plot.addItem(pg.InfiniteLine(lim * f, angle=0, pen=pg.mkPen(colour, style=Qt.PenStyle.DashLine, width=0.8)))
+            fit_time_axis(plot, tr.t)
             if d == 0:
                 shown = tr.q[:, :n] * np.array([units.joint_display(u)[1] for u in ju[:n]])
                 plot.setYRange(float(shown.min()), float(shown.max()), padding=0.25)
