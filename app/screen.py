@@ -24,20 +24,21 @@ class Screen(QObject):
         super().__init__(window)
         self.w = window
         self.display_problems = []      # Problems of the last refresh's failed steps
-        self._built = None              # (RobotSpec, model or None, error text or None)
+        self._built = None              # (module types, model) of the last analysis shown
 
     @property
     def result_panels(self):
         return (self.w.plots, self.w.view3d, self.w.summary)
 
-    def build(self, robot):
-        """(model, None) of `robot`, or (None, why) when it does not build (kept for one robot)."""
-        if self._built is None or self._built[0] != robot:
-            try:
-                self._built = (robot, robot.build(), None)
-            except MBMAPError as exc:
-                self._built = (robot, None, str(exc))
-        return self._built[1], self._built[2]
+    def _model_for(self, snapshot):
+        """The last built model when it has the modules and active joints of `snapshot` (its
+        joint names are right; its limits are refreshed with the analysis), else None. The
+        GUI thread never builds: warnings of a build belong to the analysis's Problems."""
+        types = tuple(m.type for m in snapshot.robot.modules)
+        if self._built is not None and self._built[0] == types \
+                and self._built[1].n_active == snapshot.trajectory.n_joints:
+            return self._built[1]
+        return None
 
     def _steps(self, steps) -> list:
         """Run each (panel name, callable); the failures as Problems."""
@@ -55,13 +56,13 @@ class Screen(QObject):
     def document_changed(self, snapshot) -> None:
         w, doc = self.w, self.w.doc
         robot = snapshot.robot
-        model, _ = self.build(robot)
-        names = tuple(model.active_names) if model is not None else w._joint_names(robot)
+        model = self._model_for(snapshot)
+        names = w._joint_names(robot)
         self.display_problems = self._steps([
             ("assembly", lambda: w.assembly.set_robot(robot, w.selection)),
             ("base/tool", lambda: w.robot_form.set_robot(robot)),
             ("actuators", lambda: w.actuator_form.set_robot(robot, names)),
-            ("design analysis", lambda: w.analysis_panel.set_robot(robot, model)),
+            ("design analysis", lambda: w.analysis_panel.set_robot(robot)),
             ("trajectory editor", lambda: w.traj_editor.set_state(snapshot.trajectory, model)),
             ("parameters", w._refresh_editor),
             ("trajectories", self.refresh_trajectories),
@@ -99,10 +100,14 @@ class Screen(QObject):
         steps = []
         if out.model is not None:
             w.model = out.model
+            self._built = (tuple(m.type for m in out.snapshot.robot.modules), out.model)
             steps += [("design analysis", lambda: w.analysis_panel.set_model(out.snapshot.robot,
                                                                              out.model)),
                       ("trajectory editor", lambda: w.traj_editor.set_state(
                           out.snapshot.trajectory, out.model))]
+        else:               # the robot does not build: no joints, no limits to draw
+            steps += [("trajectory editor", lambda: w.traj_editor.set_state(
+                out.snapshot.trajectory, None))]
         if out.ok:
             label = self._whose(out)
             steps += [("plots", lambda: self._show(w.plots, out.result, out.model)),

@@ -1,0 +1,67 @@
+"""200 random edits, undos, redos, module insertions and removals and project opens through the
+window's widgets (seeded); after each, every panel shows the document's joints, curves and
+number of samples."""
+import os
+import random
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QFileDialog
+
+from .facts import assert_consistent
+from .test_refresh import EXAMPLES, activate_palette
+
+TYPES = ("elbow_revolute", "wrist", "constant_link", "parallel_elbow", "prismatic")
+FILES = ("five_bar_arm.h5", "scara.h5", "puma560.h5")
+
+
+def edit_a_parameter(w, qtbot, rng):
+    robot = w.doc.robot
+    w.assembly.select("module", rng.randrange(len(robot.modules)))
+    fields = sorted(w.param_form.fields)
+    if fields:
+        spin = w.param_form.fields[rng.choice(fields)].spin
+        spin.setValue(spin.value() * rng.uniform(0.7, 1.3) + rng.uniform(-1, 1))
+
+
+def insert(w, qtbot, rng):
+    activate_palette(w, qtbot, rng.choice(TYPES))
+
+
+def remove(w, qtbot, rng):
+    if len(w.doc.robot.modules) > 1:
+        w.assembly.select("module", rng.randrange(len(w.doc.robot.modules)))
+        w.assembly.list.setFocus()
+        qtbot.keyClick(w.assembly.list, Qt.Key.Key_Delete)
+
+
+def undo(w, qtbot, rng):
+    w.act["undo"].trigger()
+
+
+def redo(w, qtbot, rng):
+    w.act["redo"].trigger()
+
+
+def open_example(w, qtbot, rng, monkeypatch=None):
+    path = os.path.abspath(os.path.join(EXAMPLES, rng.choice(FILES)))
+    QFileDialog.getOpenFileName = staticmethod(lambda *a, **k: (path, ""))
+    w.act["open"].trigger()
+
+
+STEPS = (edit_a_parameter, edit_a_parameter, insert, remove, undo, undo, redo, open_example)
+
+
+def test_random_edits_keep_every_panel_current(make_window, qtbot, wait_shown, monkeypatch):
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", QFileDialog.getOpenFileName)
+    rng = random.Random(12)
+    w = make_window()
+    done = []
+    for k in range(200):
+        step = rng.choice(STEPS)
+        step(w, qtbot, rng)
+        done.append(step.__name__)
+        wait_shown(w)
+        try:
+            assert_consistent(w)
+        except AssertionError as exc:
+            raise AssertionError(f"after step {k + 1} ({done[-5:]}): {exc}") from exc
