@@ -133,6 +133,8 @@ class Document(QObject):
         self.project = None    # the projects.Project last opened or saved (stored results)
         self.results = {}      # trajectory name -> (robot, spec, engine Result) of full runs
         self.unreadable = {}   # trajectory name -> why its stored result could not be read
+        self.origin = "opened" if path else "new"   # "new", "opened" or "saved": what the
+        #                                              clean state is (shown in the status bar)
 
     def current_results(self) -> dict:
         """name -> engine Result of this session's full runs whose inputs are still current."""
@@ -240,6 +242,7 @@ class Document(QObject):
         self.unreadable = {}
         self.project = project
         self.path = path
+        self.origin = "opened" if path else "new"
         self._set(snapshot)
         self.undo_stack.setClean()
         self.pathChanged.emit(path or "")
@@ -247,6 +250,7 @@ class Document(QObject):
 
     def mark_saved(self, path: str, project=None) -> None:
         self.path = path
+        self.origin = "saved"
         self.project = project if project is not None else self.project
         self.undo_stack.setClean()
         self.pathChanged.emit(path)

@@ -56,6 +56,7 @@ class Screen(QObject):
     def document_changed(self, snapshot) -> None:
         w, doc = self.w, self.w.doc
         robot = snapshot.robot
+        w.status.clearMessage()             # a message about an earlier state no longer applies
         model = self._model_for(snapshot)
         names = w._joint_names(robot)
         self.display_problems = self._steps([
@@ -67,6 +68,7 @@ class Screen(QObject):
             ("parameters", w._refresh_editor),
             ("trajectories", self.refresh_trajectories),
             ("title", w._title),
+            ("sweeps", lambda: w.sweep_panel.robot_changed(robot)),
         ])
         for panel in self.result_panels:
             panel.set_current(False, self._whose(w.outcome))

@@ -40,6 +40,9 @@ class StatusBar(QStatusBar):
             parts.append(f"<span style='color:#b36b00'>⚠ {warnings} warning{'s' * (warnings > 1)}</span>")
         self.problems.setText("  ".join(parts) or "<span style='color:#246b2d'>✔ no problems</span>")
 
-    def set_modified(self, dirty: bool) -> None:
-        self.modified.setText("● unsaved changes" if dirty else "saved")
+    CLEAN = {"new": "not saved yet", "opened": "no changes since opened", "saved": "saved"}
+
+    def set_modified(self, dirty: bool, origin: str = "saved") -> None:
+        """`origin`: what the clean state is ("new", "opened" or "saved", Document.origin)."""
+        self.modified.setText("● unsaved changes" if dirty else self.CLEAN[origin])
         self.modified.setStyleSheet("color: #b36b00;" if dirty else "color: #666;")

@@ -15,6 +15,7 @@ from . import bridge, edits
 from .analysis import AnalysisService
 from .file_actions import FileActions
 from .screen import Screen
+from .undo_keys import DocumentUndoKeys, fixed_undo_buttons
 from .status import StatusBar
 from .widgets.actuator_form import ActuatorForm
 from .widgets.analysis_panel import AnalysisPanel
@@ -169,7 +170,9 @@ class MainWindow(QMainWindow):
         self.act["undo"] = self.doc.undo_stack.createUndoAction(self, "&Undo")
         self.act["undo"].setShortcut(K.Undo)
         self.act["redo"] = self.doc.undo_stack.createRedoAction(self, "&Redo")
-        self.act["redo"].setShortcuts([QKeySequence(K.Redo), QKeySequence("Ctrl+Y")])
+        self.act["redo"].setShortcuts(K.Redo)        # Ctrl+Shift+Z and Ctrl+Y on every platform
+        if QKeySequence("Ctrl+Shift+Z") not in self.act["redo"].shortcuts():
+            self.act["redo"].setShortcuts(self.act["redo"].shortcuts() + [QKeySequence("Ctrl+Shift+Z")])
         m.addAction(self.act["undo"])
         m.addAction(self.act["redo"])
         m.addSeparator()
@@ -190,6 +193,8 @@ class MainWindow(QMainWindow):
         tb.setObjectName("toolbar")
         for k in ("new", "open", "save", "undo", "redo", "run", "cancel", "play"):
             tb.addAction(self.act[k])
+        fixed_undo_buttons(tb, self.act["undo"], self.act["redo"])
+        self.undo_keys = DocumentUndoKeys(self)
         self.act["cancel"].setEnabled(False)
         self.files.update_recent_menu()
 
@@ -423,7 +428,7 @@ class MainWindow(QMainWindow):
         path = self.doc.path or "untitled"
         self.setWindowTitle(f"{name} — {path} [*] — MBMAP")
         self.setWindowModified(self.doc.dirty)
-        self.status.set_modified(self.doc.dirty)
+        self.status.set_modified(self.doc.dirty, self.doc.origin)
 
     def closeEvent(self, event):
         if not self.files.maybe_save():

@@ -86,6 +86,7 @@ class SweepPanel(QWidget):
         self.progress_text.setWordWrap(True)
         self.progress_text.hide()
         self.feedback = QLabel()
+        self._opened = None          # the candidate's RobotSpec last opened (its message shown)
         self.feedback.setWordWrap(True)
         self.feedback.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.feedback.hide()
@@ -170,6 +171,7 @@ class SweepPanel(QWidget):
         self.open_button.clicked.connect(lambda: self.open_candidate())
         self.view.activated.connect(lambda ix: self.open_candidate(self.proxy.candidate(ix.row())))
         self.view.selectionModel().currentRowChanged.connect(self._row_changed)
+        self.view.selectionModel().selectionChanged.connect(self._row_changed)   # first click
         self.x_axis.currentTextChanged.connect(self._axes_changed)
         self.y_axis.currentTextChanged.connect(self._axes_changed)
         self.plot.candidateClicked.connect(self.select_candidate)
@@ -307,6 +309,12 @@ class SweepPanel(QWidget):
         if text:
             self.message.emit(text)
 
+    def robot_changed(self, robot) -> None:
+        """The document's robot: the message about an opened candidate goes once it is not."""
+        if self._opened is not None and robot != self._opened:
+            self._opened = None
+            self._say(None)
+
     def open_candidate(self, index: int | None = None) -> bool:
         """Ask for candidate `index` (default: the selected one) as the document's robot;
         False, with the reason shown, when its robot does not build."""
@@ -324,6 +332,7 @@ class SweepPanel(QWidget):
         note = {"failed": f"; it failed in the sweep: {self.table.reason[index]}",
                 "over_limit": f"; it is over a limit: {self.table.reason[index]}"}.get(status, "")
         self.openRequested.emit(robot, f"Open sweep candidate {index}")
+        self._opened = robot
         self._say(f"Opened candidate {index} of sweep {self.table.name!r} as the robot{note} "
                   "(Ctrl+Z brings the previous robot back)", error=status == "failed")
         return True
