@@ -231,12 +231,16 @@ class TrajectoryEditor(QWidget):
         t.resizeColumnsToContents()
 
     @staticmethod
-    def _cell_unit(what, joint_unit):
-        if what == "Hz":
-            return "Hz", 1.0
-        if what == "rad":
-            return units.display("rad")
-        return units.joint_display(joint_unit, what)
+    def _cell_si_unit(what, joint_unit) -> str:
+        """The SI unit of a cell: `what` is a derivative of the joint's position (0, 1, 2) or
+        a unit ("Hz", "rad")."""
+        if isinstance(what, str):
+            return what
+        return joint_unit + ("", "/s", "/s^2")[what]
+
+    @classmethod
+    def _cell_unit(cls, what, joint_unit):
+        return units.display(cls._cell_si_unit(what, joint_unit))
 
     def _draw_preview(self):
         for p in self.plots:
@@ -306,32 +310,36 @@ class TrajectoryEditor(QWidget):
 
     def _cell_changed(self, item):
         r, c = item.row(), item.column()
-        try:
-            shown = float(item.text())
-            if not math.isfinite(shown):
-                raise ValueError
-        except ValueError:
-            self.message.setText(f"row {r + 1}, column {c + 1}: '{item.text()}' is not a number")
-            self.message.setVisible(True)
-            return
         ju, _ = self._units()
-        p = {k: (np.array(v, dtype=float) if isinstance(v, (list, tuple, np.ndarray)) else v)
-             for k, v in self.spec.params.items()}
-        if self.spec.kind in COLUMNS:
-            key, title, what = COLUMNS[self.spec.kind][c]
-            n = self.table.rowCount()
-            vals = _per_joint(p[key], n).copy()
-            vals[r] = shown / self._cell_unit(what, ju[r] if r < len(ju) else "rad")[1]
-            p[key] = vals
-            text = f"Trajectory {key}, joint {r + 1}"
-        elif self.spec.kind == "spline":
-            if c == 0:
-                p["times"][r] = shown
-            else:
-                p["waypoints"][r, c - 1] = shown / units.joint_display(ju[c - 1] if c - 1 < len(ju) else "rad")[1]
-            text = f"Trajectory waypoint {r + 1}"
+        kind = self.spec.kind
+        if kind in COLUMNS:
+            key, title, what = COLUMNS[kind][c]
+            si_unit = self._cell_si_unit(what, ju[r] if r < len(ju) else "rad")
+        elif kind == "spline":
+            si_unit = "s" if c == 0 else (ju[c - 1] if c - 1 < len(ju) else "rad")
         else:
             return
+        try:
+            value = units.parse(item.text(), si_unit)
+            if not math.isfinite(value):
+                raise units.UnitError(f"'{item.text()}' is not a finite number")
+        except units.UnitError as exc:
+            self.message.setText(f"row {r + 1}, column {c + 1}: {exc}")
+            self.message.setVisible(True)
+            return
+        p = {k: (np.array(v, dtype=float) if isinstance(v, (list, tuple, np.ndarray)) else v)
+             for k, v in self.spec.params.items()}
+        if kind in COLUMNS:
+            vals = _per_joint(p[key], self.table.rowCount()).copy()
+            vals[r] = value
+            p[key] = vals
+            text = f"Trajectory {key}, joint {r + 1}"
+        else:
+            if c == 0:
+                p["times"][r] = value
+            else:
+                p["waypoints"][r, c - 1] = value
+            text = f"Trajectory waypoint {r + 1}"
         self._emit({k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in p.items()},
                    text, f"traj.cell.{r}.{c}")
 
