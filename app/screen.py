@@ -24,6 +24,7 @@ class Screen(QObject):
         super().__init__(window)
         self.w = window
         self.display_problems = []      # Problems of the last refresh's failed steps
+        self.input_problems = {}        # (form, module, parameter) -> Problem of a refused value
         self._built = None              # (module types, model) of the last analysis shown
 
     @property
@@ -59,6 +60,7 @@ class Screen(QObject):
         w.status.clearMessage()             # a message about an earlier state no longer applies
         model = self._model_for(snapshot)
         names = w._joint_names(robot)
+        self.input_problems = {}            # the forms now show the document's values
         self.display_problems = self._steps([
             ("assembly", lambda: w.assembly.set_robot(robot, w.selection)),
             ("base/tool", lambda: w.robot_form.set_robot(robot)),
@@ -73,7 +75,7 @@ class Screen(QObject):
         for panel in self.result_panels:
             panel.set_current(False, self._whose(w.outcome))
         if self.display_problems:
-            w.problems.set_problems(self.display_problems)
+            self.show_problems()
         full = doc.full_result(snapshot.current)
         if full is not None:               # a full run of exactly these inputs: show it
             self.show_outcome(stored_outcome(snapshot, full))
@@ -115,10 +117,8 @@ class Screen(QObject):
             steps += [("plots", lambda: self._show(w.plots, out.result, out.model)),
                       ("3D view", lambda: self._show(w.view3d, out.result, out.model)),
                       ("summary", lambda: self._show(w.summary, out.result, label))]
-        failed = self._steps(steps)
-        problems = list(out.problems) + self.display_problems + failed
-        self._steps([("problems", lambda: w.problems.set_problems(problems)),
-                     ("parameters", w._mark_problems)])
+        self.display_problems += self._steps(steps)
+        self._steps([("problems", self.show_problems), ("parameters", w._mark_problems)])
         if out.ok:
             timing = (f"evaluated in {out.seconds * 1000:.0f} ms" if out.computed
                       else "computed earlier, stored with the project")
@@ -131,6 +131,21 @@ class Screen(QObject):
             w.status.info.setText("The robot or its trajectory has errors (see Problems); "
                                   "the greyed panels show the last valid result")
         w.outcomeShown.emit(out)
+
+    def refuse(self, where: str, message: str, module=None, parameter=None) -> None:
+        """A value a form refused (`where`: the form) is a Problem until the form shows the
+        document's values again; a later accepted value of the same field replaces it."""
+        self.input_problems[(where, module, parameter)] = Problem(
+            "error", "input", message, module, parameter)
+        self.show_problems()
+
+    def show_problems(self) -> None:
+        """Problems of the shown analysis (when it is of the document's state), of the panels'
+        refresh and of refused values."""
+        out = self.w.outcome
+        current = list(out.problems) if out is not None and out.snapshot == self.w.doc.snapshot else []
+        self.w.problems.set_problems(current + self.display_problems
+                                     + list(self.input_problems.values()))
 
     def _show(self, panel, result, extra) -> None:
         panel.set_current(False, self._whose(self.w.shown), at_once=True)   # until it succeeds

@@ -213,6 +213,10 @@ class MainWindow(QMainWindow):
         a.selected.connect(self._selected)
         self.param_form.paramEdited.connect(
             lambda i, n, v: d.edit_robot(d.robot.with_param(i, n, v), f"Edit {n} of module {i + 1}", f"param:{i}:{n}"))
+        self.param_form.paramRefused.connect(
+            lambda i, n, m: self.screen.refuse("parameters", m, i, n))
+        self.robot_form.valueRefused.connect(lambda key, m: self.screen.refuse(
+            "base/tool", f"{key.replace('.', ' ')}: {m}", parameter=key))
         self.param_form.paramReset.connect(
             lambda i, n: d.edit_robot(edits.reset_param(d.robot, i, n), f"Reset {n} of module {i + 1}"))
         self.param_form.paramsReplaced.connect(

@@ -47,9 +47,11 @@ class _ChoiceField(QComboBox):
 
 class ParameterForm(QScrollArea):
     """Signals `paramEdited(module, name, value_si)`, `paramReset(module, name)`,
-    `paramsReplaced(module, params)` (a preset)."""
+    `paramsReplaced(module, params)` (a preset), `paramRefused(module, name, message)` (a typed
+    value the parameter's bounds or the unit reader refused; the document keeps the old one)."""
 
     paramEdited = Signal(int, str, float)
+    paramRefused = Signal(int, str, str)
     paramReset = Signal(int, str)
     paramsReplaced = Signal(int, dict)
 
@@ -138,6 +140,7 @@ class ParameterForm(QScrollArea):
                 field = NumberField(p.unit, tooltip=tooltip(p), error_label=err,
                                     check=lambda v, p=p, w=where: p.check(v, w))
                 field.edited.connect(lambda v, n=p.name: self._emit(n, v))
+                field.refused.connect(lambda m, n=p.name: self.paramRefused.emit(self.index, n, m))
             reset = reset_button(f"Reset {p.name} to its default ({tooltip(p).splitlines()[-1]})")
             reset.clicked.connect(lambda _c=False, n=p.name: self.paramReset.emit(self.index, n))
             grid.addWidget(name, row, 0)

@@ -24,6 +24,7 @@ class RobotForm(QScrollArea):
     """Signal `robotEdited(new_robot, text, key)` for each accepted change."""
 
     robotEdited = Signal(object, str, str)
+    valueRefused = Signal(str, str)       # (field key, message): a typed value refused
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -71,6 +72,8 @@ class RobotForm(QScrollArea):
         self.setWidget(body)
         for key, field in self.f.items():
             field.edited.connect(lambda _v, k=key: self._edited(k))
+            for number in getattr(field, "fields", [field]):
+                number.refused.connect(lambda m, k=key: self.valueRefused.emit(k, m))
         hint = QLabel("Angles in degrees, lengths in mm; SI is stored.")
         hint.setStyleSheet("color: #555;")
         layout.addWidget(hint)

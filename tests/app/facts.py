@@ -33,7 +33,8 @@ def assert_consistent(w):
         assert (tuple(v.model.active_names), v.slider.maximum() + 1) == (names, n)
         s = w.summary.summary
         assert (tuple(a[0] for a in s.actuators), s.n_samples) == (names, n)
-        assert not [p for p in w.problems.problems if p.severity == "error"]
+        assert not [p for p in w.problems.problems        # a refused typed value may be
+                    if p.severity == "error" and p.stage != "input"]   # listed: not in the doc
     else:
         assert not current
         assert [p for p in w.problems.problems if p.severity == "error"]

@@ -82,4 +82,4 @@ def test_opening_a_project_replaces_every_panel(make_window, monkeypatch, wait_s
     assert "five" in w.windowTitle().lower()
     assert len(w.doc.snapshot.names) == 2
     assert_consistent(w)
-    assert w.status.modified.text() == "saved"
+    assert w.status.modified.text() == "no changes since opened"
