@@ -1,5 +1,5 @@
 """Which result arrays can be plotted, as named curves in designer units (no Qt, no physics:
-columns of the engine's result arrays, scaled to degrees/mm, and vector magnitudes)."""
+columns of the engine's result arrays, scaled to the Units preference, and vector magnitudes)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -74,14 +74,16 @@ def curves(result) -> list[Curve]:
             for k, axis in enumerate("xyz"):
                 out.append(Curve(f"{field}/{name}/{axis}", group, f"{short_label(name)} {axis}",
                                  unit, v[:, k]))
-    out.append(Curve("closure_residual", "Closure residual", "largest residual", "mm",
-                     a["closure_residual"] * 1000.0))
+    length, to_length = units.display("m")
+    out.append(Curve("closure_residual", "Closure residual", "largest residual", length,
+                     a["closure_residual"] * to_length))
     out.append(Curve("closure_condition", "Closure conditioning", "condition number", "",
                      a["closure_condition"]))
     for field, label in (("kinetic_energy", "kinetic"), ("potential_energy", "potential")):
         out.append(Curve(field, "Energy", label, "J", a[field]))
     for k, axis in enumerate("xyz"):
-        out.append(Curve(f"tool/{axis}", "Tool position", axis, "mm", a["tool_position"][:, k] * 1000.0))
+        out.append(Curve(f"tool/{axis}", "Tool position", axis, length,
+                         a["tool_position"][:, k] * to_length))
     return out
 
 

@@ -55,7 +55,7 @@ def summarize(result) -> Summary:
         i, k = int(np.argmax(res)), int(np.argmax(cond))
         s.closure = (float(res[i]), float(t[i]), float(cond[k]), float(t[k]))
         if res[i] > RESIDUAL_WARN:
-            s.warnings.append(f"loop closure residual reaches {res[i] * 1e3:.3g} mm at t = {t[i]:.3f} s "
+            s.warnings.append(f"loop closure residual reaches {units.show(res[i], 'm', 3)} at t = {t[i]:.3f} s "
                               f"(more than {RESIDUAL_WARN * 1e6:g} µm): results there are inexact")
         if cond[k] > CONDITION_WARN:
             s.warnings.append(f"a closed loop is close to a singular pose at t = {t[k]:.3f} s "

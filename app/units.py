@@ -37,7 +37,8 @@ _SI_ALIASES = {"rad/s²": "rad/s^2", "kg m²": "kg m^2"}
 
 LENGTHS = ("mm", "m")
 ANGLES = ("deg", "rad")
-_preference = {"length": "mm", "angle": "deg"}
+DEFAULT = {"length": "mm", "angle": "deg"}
+_preference = dict(DEFAULT)
 
 # shown symbol of each SI unit for each preference
 _LENGTH_SHOWN = {"mm": {"m": "mm", "m/s": "mm/s", "m/s^2": "mm/s²"},
@@ -110,7 +111,7 @@ def decimals_for(unit: str) -> int:
 def fmt(value: float, unit: str = "", digits: int = 4) -> str:
     """A number with its unit for labels and tooltips."""
     text = f"{value:.{digits}g}"
-    return f"{text} {unit}".strip()
+    return f"{text}{unit}" if unit.startswith("°") else f"{text} {unit}".strip()
 
 
 def show(value_si: float, si_unit: str, digits: int = 6) -> str:

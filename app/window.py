@@ -15,6 +15,7 @@ from . import bridge, edits
 from .analysis import AnalysisService
 from .file_actions import FileActions
 from .screen import Screen
+from .units_menu import make_units_menu
 from .undo_keys import DocumentUndoKeys, fixed_undo_buttons
 from .status import StatusBar
 from .widgets.actuator_form import ActuatorForm
@@ -187,6 +188,7 @@ class MainWindow(QMainWindow):
             m.addAction(dock.toggleViewAction())
         m.addSeparator()
         self._action("Reset &layout", self.reset_layout, None, "Put every panel back where it started", m)
+        self.units_actions = make_units_menu(self, m.addMenu("&Units"))
         m = mb.addMenu("&Help")
         self._action("&About MBMAP", self.files.about, None, "About MBMAP", m)
         tb = self.addToolBar("Main")

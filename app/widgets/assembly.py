@@ -3,8 +3,6 @@ pair. Reorder by drag, remove, duplicate; drop palette types in; selecting a bou
 connection editor change its X-Y-Z Euler angles."""
 from __future__ import annotations
 
-import math
-
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor, QKeySequence, QShortcut
 from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QListWidget, QListWidgetItem,
@@ -12,6 +10,7 @@ from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QListWidget, QLis
 
 from mbmap.module_library import lookup
 
+from .. import units
 from .module_icon import module_icon
 from .palette import MIME
 
@@ -125,7 +124,7 @@ class AssemblyPanel(QWidget):
             item.setFlags(item.flags() | Qt.ItemFlag.ItemIsDragEnabled)
             self.list.addItem(item)
             if k < len(robot.connections):
-                deg = ", ".join(f"{math.degrees(a):.4g}°" for a in robot.connections[k])
+                deg = ", ".join(units.show(a, "rad", 4) for a in robot.connections[k])
                 b = QListWidgetItem(f"      ↳ connection {k + 1}→{k + 2}: ({deg})")
                 b.setData(_KIND, BOUNDARY)
                 b.setData(_INDEX, k)

@@ -87,6 +87,10 @@ class PlotPanel(ShowsResults, QWidget):
                 fit_time_axis(plot, self.t)
         self.updated.emit()
 
+    def forget_structure(self) -> None:
+        """Rebuild the plots at the next result (the Units preference changed)."""
+        self._structure = None
+
     def clear(self) -> None:
         self.curves, self.items, self._structure = {}, {}, None
         self.tree.clear()

@@ -11,6 +11,7 @@ from PySide6.QtWidgets import QFormLayout, QGroupBox, QLabel, QScrollArea, QVBox
 from mbmap.engine.base_motion import BaseMotion
 from mbmap.engine.model import Payload, Placement
 
+from .. import units
 from .fields import NumberField, VectorField, error_label
 
 
@@ -74,9 +75,15 @@ class RobotForm(QScrollArea):
             field.edited.connect(lambda _v, k=key: self._edited(k))
             for number in getattr(field, "fields", [field]):
                 number.refused.connect(lambda m, k=key: self.valueRefused.emit(k, m))
-        hint = QLabel("Angles in degrees, lengths in mm; SI is stored.")
-        hint.setStyleSheet("color: #555;")
-        layout.addWidget(hint)
+        self.hint = QLabel()
+        self.hint.setStyleSheet("color: #555;")
+        layout.addWidget(self.hint)
+        self.apply_units()
+
+    def apply_units(self) -> None:
+        """The hint names the Units preference (the fields follow it themselves)."""
+        self.hint.setText(f"Angles in {units.display('rad')[0]}, lengths in "
+                          f"{units.display('m')[0]}; SI is stored.")
 
     def set_robot(self, robot) -> None:
         self.robot = robot

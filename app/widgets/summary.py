@@ -5,6 +5,7 @@ from __future__ import annotations
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QLabel, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
+from .. import units
 from ..summary_data import summarize
 from .stale import ShowsResults, StaleMark
 
@@ -73,7 +74,7 @@ class SummaryPanel(ShowsResults, QWidget):
         if s.closure is not None:
             res, tr, cond, tc = s.closure
             g = group("Loop closure")
-            for text, value, t in (("largest residual", f"{res * 1e3:.3g} mm", tr),
+            for text, value, t in (("largest residual", units.show(res, "m", 3), tr),
                                    ("largest condition no.", f"{cond:.4g}", tc)):
                 it = QTreeWidgetItem([text, value, f"{t:.3f}"])
                 it.setData(0, _TIME, t)

@@ -181,6 +181,10 @@ class TrajectoryEditor(QWidget):
         self.del_wp.setVisible(spec.kind == "spline")
         self._draw_preview()
 
+    def forget_shown(self) -> None:
+        """Draw again at the next set_state (the Units preference changed)."""
+        self._shown = None
+
     def _units(self):
         n = len(self.spec.params.get("q0", self.spec.params.get("waypoints", [[0]])[0]))
         ju = joint_units(self.model) if self.model is not None else ["rad"] * n

@@ -77,3 +77,38 @@ def test_parse_table():
     for bad in ("", "--1", "1..2", "1,2,3", "__import__('os')", "1 m; 2"):
         with pytest.raises(units.UnitError):
             units.parse(bad, "m")
+
+
+@pytest.fixture
+def restore_units():
+    yield
+    units.set_preference(**units.DEFAULT)
+
+
+def test_units_preference_applies_to_fields_tables_plots_and_summary(
+        make_window, qtbot, wait_shown, restore_units, settings):
+    w = make_window(RobotSpec.from_sequence("2 8 5"))
+    w.assembly.select("module", 0)
+    assert w.param_form.fields["h_j"].spin.suffix() == " mm"
+    w.units_actions[("length", "m")].trigger()
+    w.units_actions[("angle", "rad")].trigger()
+    wait_shown(w)
+    w.assembly.select("module", 0)
+    spin = w.param_form.fields["h_j"].spin
+    assert spin.suffix() == " m" and spin.value() == pytest.approx(0.2)
+    assert w.param_form.fields["q_max"].spin.suffix() == " rad"
+    assert w.robot_form.f["tool.position"].fields[0].spin.suffix() == " m"
+    type_into(qtbot, spin, "250 mm")                      # other units still read
+    assert w.doc.robot.modules[0].params["h_j"] == pytest.approx(0.25)
+    wait_shown(w)
+    assert w.plots.curves["tool/x"].unit == "m"
+    assert w.plots.curves["q/1_base_revolute/turn"].unit == "rad"
+    header = w.traj_editor.table.horizontalHeaderItem(0).text()
+    assert "rad" in header
+    residual = [w.summary.tree.topLevelItem(i) for i in range(w.summary.tree.topLevelItemCount())
+                if w.summary.tree.topLevelItem(i).text(0) == "Loop closure"][0].child(0).text(1)
+    assert residual.endswith(" m")
+    assert settings.value("units/length") == "m" and settings.value("units/angle") == "rad"
+    w.assembly.select("boundary", 0)
+    type_into(qtbot, w.connection_form.fields[0].spin, "0.5")     # radians now
+    assert w.doc.robot.connections[0][0] == pytest.approx(0.5)
