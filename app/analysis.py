@@ -6,7 +6,6 @@ previews (about 1,000 samples, re-run after every edit) and full runs with progr
 """
 from __future__ import annotations
 
-import re
 import threading
 import time
 import warnings
@@ -19,10 +18,7 @@ from mbmap.engine.errors import MBMAPError
 from mbmap.engine.evaluate import Result, iter_evaluate, joint_units, labels, result_shapes
 
 from . import bridge
-
-_MODULE = re.compile(r"module '(\d+)_[^']*'")
-_PARAM = re.compile(r"parameter '([^']+)'")
-
+from .messages import display_message
 
 @dataclass(frozen=True)
 class Problem:
@@ -34,12 +30,14 @@ class Problem:
     message: str
     module: int | None = None
     parameter: str | None = None
+    time: float | None = None
 
     @classmethod
-    def from_message(cls, severity, stage, message):
-        m, p = _MODULE.search(message), _PARAM.search(message)
-        return cls(severity, stage, message, int(m.group(1)) - 1 if m else None,
-                   p.group(1) if p else None)
+    def from_error(cls, severity, stage, exc, prefix: str = ""):
+        """A Problem of an exception or warning: its message in display units, and the module,
+        parameter and sample time it carries as attributes (engine.errors.FACTS)."""
+        return cls(severity, stage, prefix + display_message(exc), getattr(exc, "module", None),
+                   getattr(exc, "parameter", None), getattr(exc, "time", None))
 
 
 @dataclass
@@ -69,7 +67,7 @@ def stored_outcome(snapshot, result) -> Outcome:
         out.model = snapshot.robot.build()
     except MBMAPError as exc:
         out.result = None
-        out.problems.append(Problem.from_message("error", "model", str(exc)))
+        out.problems.append(Problem.from_error("error", "model", exc))
     return out
 
 
@@ -89,7 +87,7 @@ def analyse(snapshot, *, preview=True, progress=None, cancel=None, chunk=None) -
         except Cancelled:
             out.cancelled, out.result = True, None
     for w in caught:
-        out.problems.append(Problem.from_message("warning", "model", str(w.message)))
+        out.problems.append(Problem.from_error("warning", "model", w.message))
     out.seconds = time.perf_counter() - t0
     return out
 
@@ -98,14 +96,14 @@ def _run(out, snapshot, preview, progress, cancel, chunk):
     try:
         model = snapshot.robot.build()
     except MBMAPError as exc:
-        out.problems.append(Problem.from_message("error", "model", str(exc)))
+        out.problems.append(Problem.from_error("error", "model", exc))
         return
     out.model = model
     try:
         traj = snapshot.trajectory.generate(model)
     except (MBMAPError, KeyError, TypeError, ValueError) as exc:
-        out.problems.append(Problem.from_message("error", "trajectory",
-                                                 f"trajectory '{snapshot.current}': {exc}"))
+        out.problems.append(Problem.from_error("error", "trajectory", exc,
+                                               f"trajectory '{snapshot.current}': "))
         return
     if traj.n_joints != model.n_active:
         out.problems.append(Problem("error", "trajectory",
@@ -138,7 +136,7 @@ def evaluate_with_progress(model, traj, base=None, progress=None, cancel=None, c
                 raise Cancelled
     except MBMAPError as exc:
         if problems is not None:
-            problems.append(Problem.from_message("error", "evaluation", str(exc)))
+            problems.append(Problem.from_error("error", "evaluation", exc))
         return None
     return Result(arrays, joint_units(model), labels(model))
 

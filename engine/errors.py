@@ -2,8 +2,43 @@
 joint, file path or sample time."""
 
 
-class MBMAPError(Exception):
-    """Base of every error MBMAP raises for bad input (as opposed to internal failures)."""
+FACTS = ("module", "parameter", "joint", "quantity", "value", "limit", "unit", "time")
+
+
+class _Facts:
+    """What a message is about, as attributes a program reads instead of the text: `module`
+    (0-based index in the robot), `parameter` (name), `joint` (name), `quantity` ("position",
+    "velocity", "parameter", ...), `value` and `limit` (SI, in `unit`), `time` [s] of the
+    sample at fault. Each is None when unknown; the message text is the same either way."""
+
+    def __init__(self, *args, **facts):
+        super().__init__(*args)
+        self._set_facts(facts)
+
+    def _set_facts(self, facts: dict) -> None:
+        bad = set(facts) - set(FACTS)
+        if bad:
+            raise TypeError(f"unknown error fact(s): {', '.join(sorted(bad))}")
+        for name in FACTS:
+            setattr(self, name, facts.get(name))
+
+    def add_facts(self, **facts):
+        """Fill in facts not yet known (e.g. the module index, known to the caller); self."""
+        for name, value in facts.items():
+            if name not in FACTS:
+                raise TypeError(f"unknown error fact {name!r}")
+            if getattr(self, name, None) is None:
+                setattr(self, name, value)
+        return self
+
+    def facts(self) -> dict:
+        """The known facts, name -> value."""
+        return {n: getattr(self, n, None) for n in FACTS if getattr(self, n, None) is not None}
+
+
+class MBMAPError(_Facts, Exception):
+    """Base of every error MBMAP raises for bad input (as opposed to internal failures).
+    Keyword arguments are facts (see `FACTS`): `MBMAPError(message, parameter="h_j")`."""
 
 
 class ModelError(MBMAPError):
@@ -26,9 +61,9 @@ class ProjectFileError(MBMAPError):
     """A project, robot description or preset file cannot be read or written."""
 
 
-class PhysicsWarning(UserWarning):
+class PhysicsWarning(_Facts, UserWarning):
     """Physically doubtful but computable input, e.g. inertia that breaks the triangle inequality."""
 
 
-class ConditioningWarning(UserWarning):
+class ConditioningWarning(_Facts, UserWarning):
     """A closed loop passes close to a singular pose; results there are sensitive."""

@@ -261,6 +261,11 @@ def _labels(name, x, n) -> list | None:
     return labels
 
 
+# limit key -> (quantity, unit suffix after the joint's unit) for TrajectoryError's facts
+_QUANTITY = {"lower": ("position", ""), "upper": ("position", ""), "v_max": ("velocity", "/s"),
+             "a_max": ("acceleration", "/s^2")}
+
+
 def check_limits(traj, *, lower=None, upper=None, v_max=None, a_max=None, joint_names=None,
                  joint_units=None) -> None:
     """Raise TrajectoryError at the first (earliest) sample leaving a limit; else return None.
@@ -292,8 +297,10 @@ def check_limits(traj, *, lower=None, upper=None, v_max=None, a_max=None, joint_
         lo, up = checks["lower"][1], checks["upper"][1]
         if (lo > up).any():
             k = int(np.argmax(lo > up))
-            raise TrajectoryError(f"lower limit {lo[k]:.6g} exceeds upper limit {up[k]:.6g} at joint {k + 1}")
-    checks = list(checks.values())
+            raise TrajectoryError(f"lower limit {lo[k]:.6g} exceeds upper limit {up[k]:.6g} at joint {k + 1}",
+                                  joint=names[k] if names else None, quantity="position",
+                                  value=float(lo[k]), limit=float(up[k]), unit=units[k])
+    keys, checks = list(checks), list(checks.values())
     # (first violating sample, check index): the earliest sample wins; ties go to the check order
     hits = [(int(np.argmax(c[2].any(axis=1))), k) for k, c in enumerate(checks) if c[2].any()]
     if not hits:
@@ -304,7 +311,12 @@ def check_limits(traj, *, lower=None, upper=None, v_max=None, a_max=None, joint_
     who = f"joint '{names[j]}'" if names else f"joint {j + 1}"
     what = template.format(v=f"{vals[i, j]:.6g}", lim=f"{lim[j]:.6g}", u=units[j],
                            pm="±" if vals[i, j] < 0 else "")
-    raise TrajectoryError(f"{who}: {what} at t = {traj.t[i]:.6g} s")
+    quantity, suffix = _QUANTITY[keys[c]]
+    limit = float(lim[j]) if quantity == "position" else float(np.copysign(lim[j], vals[i, j]))
+    raise TrajectoryError(f"{who}: {what} at t = {traj.t[i]:.6g} s",
+                          joint=names[j] if names else None, quantity=quantity,
+                          value=float(vals[i, j]), limit=limit, unit=units[j] + suffix,
+                          time=float(traj.t[i]))
 
 
 def concatenate(trajs) -> Trajectory:

@@ -62,7 +62,9 @@ class ModuleType:
                 upper = p.name[:-4] + "_max"
                 if upper in values and values[p.name] > values[upper]:
                     raise ModelError(f"{where}: parameter '{p.name}' ({values[p.name]:g}) exceeds "
-                                     f"'{upper}' ({values[upper]:g})")
+                                     f"'{upper}' ({values[upper]:g})", parameter=p.name,
+                                     quantity="parameter", value=values[p.name],
+                                     limit=values[upper], unit=p.unit)
 
     @classmethod
     def build(cls, values: dict | None = None, name: str | None = None) -> ModuleStructure:
@@ -72,7 +74,7 @@ class ModuleType:
         try:
             return cls.structure(full, name)
         except ModelError as exc:
-            raise ModelError(f"module '{name}' ({cls.name}): {exc}") from None
+            raise ModelError(f"module '{name}' ({cls.name}): {exc}", **exc.facts()) from None
 
     @classmethod
     def structure(cls, values: dict, name: str) -> ModuleStructure:

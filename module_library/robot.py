@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from mbmap.engine.base_motion import BaseMotion
-from mbmap.engine.errors import AssemblyError, ModelError
+from mbmap.engine.errors import AssemblyError, MBMAPError, ModelError
 from mbmap.engine.model import Model, Payload, Placement, assemble
 
 from .registry import lookup
@@ -67,8 +67,14 @@ class RobotSpec:
         return [f"{k + 1}_{m.type}" for k, m in enumerate(self.modules)]
 
     def structures(self) -> list:
-        return [lookup(m.type).build(m.params, label)
-                for m, label in zip(self.modules, self.instance_names())]
+        """Each module's structure; an MBMAPError carries the index of the module at fault."""
+        out = []
+        for k, (m, label) in enumerate(zip(self.modules, self.instance_names())):
+            try:
+                out.append(lookup(m.type).build(m.params, label))
+            except MBMAPError as exc:
+                raise exc.add_facts(module=k)
+        return out
 
     def build(self) -> Model:
         """Validate every module and assemble the engine model (ModelError/AssemblyError)."""

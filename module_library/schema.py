@@ -31,16 +31,21 @@ class Parameter:
         try:
             x = float(value)
         except (TypeError, ValueError):
-            raise ModelError(f"{where}: parameter '{self.name}' must be a number, got {value!r}") from None
+            raise ModelError(f"{where}: parameter '{self.name}' must be a number, got {value!r}",
+                             parameter=self.name, quantity="parameter") from None
         if not math.isfinite(x):
-            raise ModelError(f"{where}: parameter '{self.name}' is not a finite number ({value!r})")
+            raise ModelError(f"{where}: parameter '{self.name}' is not a finite number ({value!r})",
+                             parameter=self.name, quantity="parameter")
         if self.choices is not None:
             if x not in self.choices:
                 raise ModelError(f"{where}: parameter '{self.name}' must be one of "
-                                 f"{list(self.choices)}, got {x:g}")
+                                 f"{list(self.choices)}, got {x:g}", parameter=self.name,
+                                 quantity="parameter", value=x)
         elif not self.lower <= x <= self.upper:
             raise ModelError(f"{where}: parameter '{self.name}' = {x:g} {self.unit} is outside its "
-                             f"bounds [{self.lower:g}, {self.upper:g}] {self.unit}")
+                             f"bounds [{self.lower:g}, {self.upper:g}] {self.unit}",
+                             parameter=self.name, quantity="parameter", value=x,
+                             limit=self.lower if x < self.lower else self.upper, unit=self.unit)
         return x
 
 

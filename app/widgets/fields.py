@@ -9,6 +9,7 @@ from PySide6.QtWidgets import (QAbstractSpinBox, QDoubleSpinBox, QHBoxLayout, QL
                                QWidget)
 
 from .. import units
+from ..messages import display_message
 
 ERROR_STYLE = "color: #b00020;"
 STEPS = {"°": 1.0, "mm": 5.0, "m": 0.005, "rad": 0.01, "kg": 0.1, "kg m²": 0.001}
@@ -134,7 +135,7 @@ class NumberField(QWidget):
             try:
                 value = float(self.check(value))
             except Exception as exc:  # the engine's message, shown next to the field
-                self._refuse(str(exc))
+                self._refuse(display_message(exc))
                 return
         self.set_error(None)
         self._si = value

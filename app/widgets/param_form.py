@@ -12,6 +12,7 @@ from mbmap.module_library import lookup
 from mbmap.module_library.schema import DYNAMIC, KINEMATIC
 
 from .. import bridge, units
+from ..messages import display_message
 from .fields import BAD_FIELD, NumberField, error_label, reset_button
 
 
@@ -171,14 +172,10 @@ class ParameterForm(QScrollArea):
         try:
             cls.validate(module.params, f"module '{self.index + 1}_{module.type}' ({module.type})")
         except MBMAPError as exc:
-            self.mark(str(exc))
+            self.mark(display_message(exc), exc.parameter)
 
     def mark(self, message: str, parameter: str | None = None) -> None:
-        """Show `message` next to the parameter it names (else at the top of the form)."""
-        import re
-        if parameter is None:
-            m = re.search(r"parameter '([^']+)'", message)
-            parameter = m.group(1) if m else None
+        """Show `message` next to `parameter` (else at the top of the form)."""
         if parameter in self.fields:
             self.fields[parameter].set_error(message)
             self.errors[parameter].setText(message)

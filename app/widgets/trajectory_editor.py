@@ -16,6 +16,7 @@ from mbmap.engine.errors import MBMAPError
 from mbmap.engine.evaluate import joint_units
 
 from .. import bridge, units
+from ..messages import display_message
 from .fields import error_label
 from .plot_style import CURVE_COLOURS, fit_time_axis, style_plot
 
@@ -255,7 +256,7 @@ class TrajectoryEditor(QWidget):
         try:
             self.spec.generate(self.model)
         except (MBMAPError, KeyError, TypeError, ValueError) as exc:
-            self.message.setText(str(exc))       # e.g. where the trajectory leaves a limit
+            self.message.setText(display_message(exc))   # e.g. where it leaves a limit
             self.message.setVisible(True)
         try:
             tr = bridge.generate_unchecked(self.spec)
