@@ -1,11 +1,13 @@
-"""200 random edits, undos, redos, module insertions and removals and project opens through the
-window's widgets (seeded); after each, every panel shows the document's joints, curves and
-number of samples."""
+"""200 random edits, undos, redos, module insertions and removals, project opens, New and
+trajectory selections through the window's widgets (seeded); after each, every panel shows the
+document's joints, curves and number of samples."""
 import os
 import random
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QFileDialog
+from PySide6.QtWidgets import QDialog, QFileDialog
+
+from mbmap.app.widgets.new_wizard import NewProjectWizard
 
 from .facts import assert_consistent
 from .test_refresh import EXAMPLES, activate_palette
@@ -42,17 +44,34 @@ def redo(w, qtbot, rng):
     w.act["redo"].trigger()
 
 
-def open_example(w, qtbot, rng, monkeypatch=None):
+def open_example(w, qtbot, rng):
     path = os.path.abspath(os.path.join(EXAMPLES, rng.choice(FILES)))
     QFileDialog.getOpenFileName = staticmethod(lambda *a, **k: (path, ""))
     w.act["open"].trigger()
 
 
-STEPS = (edit_a_parameter, edit_a_parameter, insert, remove, undo, undo, redo, open_example)
+def select_trajectory(w, qtbot, rng):
+    table = w.traj_list.table
+    row = rng.randrange(table.rowCount())
+    table.scrollToItem(table.item(row, 0))
+    qtbot.mouseClick(table.viewport(), Qt.MouseButton.LeftButton,
+                     pos=table.visualItemRect(table.item(row, 1)).center())
+
+
+def new_project(w, qtbot, rng):
+    sequence = rng.choice(("2 3 5", "9 3", "2 8", "2 3"))
+    NewProjectWizard.exec = lambda self: (self.robot_page.text.setText(sequence),
+                                          QDialog.DialogCode.Accepted)[1]
+    w.act["new"].trigger()
+
+
+STEPS = (edit_a_parameter, edit_a_parameter, insert, remove, undo, undo, redo, open_example,
+         select_trajectory, new_project)
 
 
 def test_random_edits_keep_every_panel_current(make_window, qtbot, wait_shown, monkeypatch):
     monkeypatch.setattr(QFileDialog, "getOpenFileName", QFileDialog.getOpenFileName)
+    monkeypatch.setattr(NewProjectWizard, "exec", NewProjectWizard.exec)   # both put back
     rng = random.Random(12)
     w = make_window()
     done = []
