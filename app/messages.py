@@ -25,6 +25,9 @@ def display_message(exc) -> str:
         return f"{joint}{quantity} {shown_value} {verb} the {side}limit {shown_limit}{when}"
     if quantity == "parameter" and getattr(exc, "parameter", None):
         where = f"module {exc.module + 1}: " if getattr(exc, "module", None) is not None else ""
+        if getattr(exc, "limit_of", None):
+            return (f"{where}parameter '{exc.parameter}' = {shown_value} exceeds "
+                    f"'{exc.limit_of}' = {shown_limit}")
         side = "above its upper" if above else "below its lower"
         return (f"{where}parameter '{exc.parameter}' = {shown_value} is outside its bounds "
                 f"({side} bound {shown_limit})")

@@ -2,14 +2,14 @@
 joint, file path or sample time."""
 
 
-FACTS = ("module", "parameter", "joint", "quantity", "value", "limit", "unit", "time")
+FACTS = ("module", "parameter", "joint", "quantity", "value", "limit", "limit_of", "unit", "time")
 
 
 class _Facts:
     """What a message is about, as attributes a program reads instead of the text: `module`
     (0-based index in the robot), `parameter` (name), `joint` (name), `quantity` ("position",
-    "velocity", "parameter", ...), `value` and `limit` (SI, in `unit`), `time` [s] of the
-    sample at fault. Each is None when unknown; the message text is the same either way."""
+    "velocity", "parameter", ...), `value` and `limit` (SI, in `unit`), `limit_of` (the
+    parameter whose value the limit is, when it is one), `time` [s] of the sample at fault. Each is None when unknown; the message text is the same either way."""
 
     def __init__(self, *args, **facts):
         super().__init__(*args)

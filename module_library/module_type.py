@@ -64,7 +64,7 @@ class ModuleType:
                     raise ModelError(f"{where}: parameter '{p.name}' ({values[p.name]:g}) exceeds "
                                      f"'{upper}' ({values[upper]:g})", parameter=p.name,
                                      quantity="parameter", value=values[p.name],
-                                     limit=values[upper], unit=p.unit)
+                                     limit=values[upper], limit_of=upper, unit=p.unit)
 
     @classmethod
     def build(cls, values: dict | None = None, name: str | None = None) -> ModuleStructure:

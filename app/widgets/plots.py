@@ -16,6 +16,7 @@ from .plot_style import fit_time_axis, pen, style_plot
 from .stale import ShowsResults, StaleMark
 
 _KEY = Qt.ItemDataRole.UserRole
+STALE_BACKGROUND = "#e4e4e4"     # the plots' background while they show an earlier state
 
 
 class PlotPanel(ShowsResults, QWidget):
@@ -51,7 +52,8 @@ class PlotPanel(ShowsResults, QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(split)
-        self.stale = StaleMark(layout, (self.view, self.tree))
+        self.stale = StaleMark(layout, (self.readout,), on_grey=lambda on: self.view.setBackground(
+            STALE_BACKGROUND if on else "w"))
         self.curves = {}          # key -> Curve
         self.checked = {}         # key -> bool (kept across results)
         self.items = {}           # key -> PlotDataItem

@@ -8,10 +8,9 @@ not make the window flicker while the designer types.
 from __future__ import annotations
 
 from PySide6.QtCore import QTimer
-from PySide6.QtWidgets import QGraphicsOpacityEffect, QLabel
+from PySide6.QtWidgets import QLabel
 
 DELAY_MS = 400
-GREY_OPACITY = 0.45
 BANNER_STYLE = "background: #fff4d6; color: #6b4a00; padding: 2px 4px; border-bottom: 1px solid #e0c070;"
 
 
@@ -19,19 +18,16 @@ class StaleMark:
     """`set_current(True)` when the panel shows the document's state; `set_current(False,
     text, at_once)` otherwise (`text` says whose result is shown). `current` is the state."""
 
-    def __init__(self, banner_parent_layout, greyed=()):
+    def __init__(self, banner_parent_layout, greyed=(), on_grey=None):
+        """`greyed`: widgets disabled (drawn grey by Qt) while marked; `on_grey(bool)`: how a
+        widget Qt does not grey (a plot canvas) shows the mark."""
         self.banner = QLabel()
         self.banner.setStyleSheet(BANNER_STYLE)
         self.banner.setWordWrap(True)
         self.banner.setVisible(False)
         banner_parent_layout.insertWidget(0, self.banner)
-        self.effects = []
-        for widget in greyed:
-            effect = QGraphicsOpacityEffect(widget)
-            effect.setOpacity(GREY_OPACITY)
-            effect.setEnabled(False)
-            widget.setGraphicsEffect(effect)
-            self.effects.append(effect)
+        self.greyed_widgets, self.on_grey = tuple(greyed), on_grey
+        self.greyed = False          # whether the mark is drawn now
         self.current = True
         self._timer = QTimer(self.banner, singleShot=True, interval=DELAY_MS)
         self._timer.timeout.connect(self._show)
@@ -54,9 +50,12 @@ class StaleMark:
             self._apply(True)
 
     def _apply(self, stale: bool):
+        self.greyed = stale
         self.banner.setVisible(stale)
-        for effect in self.effects:
-            effect.setEnabled(stale)
+        for widget in self.greyed_widgets:
+            widget.setEnabled(not stale)
+        if self.on_grey is not None:
+            self.on_grey(stale)
 
 
 class ShowsResults:

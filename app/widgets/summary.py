@@ -35,7 +35,7 @@ class SummaryPanel(ShowsResults, QWidget):
         layout.addWidget(self.header)
         layout.addWidget(self.tree, 1)
         layout.addWidget(self.warnings)
-        self.stale = StaleMark(layout, (self.tree, self.header))
+        self.stale = StaleMark(layout, (self.tree, self.header, self.warnings))
         self.tree.itemDoubleClicked.connect(self._double_clicked)
         self.summary = None
 

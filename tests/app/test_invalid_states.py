@@ -36,7 +36,7 @@ def test_results_of_a_robot_that_does_not_build_are_greyed_last_valid(make_windo
         assert not panel.current
         assert panel.stale.banner.isVisibleTo(panel)
         assert panel.stale.banner.text().startswith("Last valid result: default: Preview")
-    assert w.plots.stale.effects[0].isEnabled()                   # greyed
+    assert w.plots.stale.greyed and not w.summary.tree.isEnabled()   # greyed
     assert "last valid result" in w.status.info.text()
     w.act["undo"].trigger()
     wait_shown(w)

@@ -17,7 +17,8 @@ def test_exceptions_carry_facts_and_keep_their_text():
         robot.build()
     e = info.value
     assert (e.module, e.parameter, e.quantity, e.unit) == (0, "q_min", "parameter", "rad")
-    assert e.value == 3.0 and math.isclose(e.limit, math.radians(170))
+    assert e.value == 3.0 and math.isclose(e.limit, math.radians(170)) and e.limit_of == "q_max"
+    assert display_message(e) == "module 1: parameter 'q_min' = 171.887° exceeds 'q_max' = 170°"
     assert str(e) == ("module '1_base_revolute' (base_revolute): parameter 'q_min' (3) exceeds "
                       "'q_max' (2.96706)")
     model = RobotSpec.from_sequence("2 3").build()
