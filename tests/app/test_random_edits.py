@@ -10,7 +10,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog
 from mbmap.app.widgets.new_wizard import NewProjectWizard
 
 from .facts import assert_consistent
-from .test_refresh import EXAMPLES, activate_palette
+from .test_refresh import EXAMPLES, activate_palette, focus
 
 TYPES = ("elbow_revolute", "wrist", "constant_link", "parallel_elbow", "prismatic")
 FILES = ("five_bar_arm.h5", "scara.h5", "puma560.h5")
@@ -32,7 +32,7 @@ def insert(w, qtbot, rng):
 def remove(w, qtbot, rng):
     if len(w.doc.robot.modules) > 1:
         w.assembly.select("module", rng.randrange(len(w.doc.robot.modules)))
-        w.assembly.list.setFocus()
+        focus(w, qtbot, w.assembly.list)
         qtbot.keyClick(w.assembly.list, Qt.Key.Key_Delete)
 
 

@@ -13,6 +13,14 @@ from .facts import assert_consistent
 EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "resources", "examples")
 
 
+def focus(w, qtbot, widget):
+    """Give `widget` the keyboard focus in an active window (window shortcuts need one; under
+    a bare X server without a window manager the window must be activated first)."""
+    w.activateWindow()
+    qtbot.waitUntil(w.isActiveWindow, timeout=3000)
+    widget.setFocus()
+
+
 def new_project(w, monkeypatch, sequence):
     """File → New with `sequence` typed in the wizard."""
     monkeypatch.setattr(NewProjectWizard, "exec", lambda self: (
@@ -50,12 +58,12 @@ def test_removing_a_second_wrist_updates_every_panel(make_window, qtbot, monkeyp
     activate_palette(w, qtbot, "wrist")
     lst = w.palette.list
     lst.setCurrentRow(w.palette.type_names().index("wrist"))
-    lst.setFocus()
+    focus(w, qtbot, lst)
     qtbot.keyClick(lst, Qt.Key.Key_Return)
     wait_shown(w)
     assert [m.type for m in w.doc.robot.modules][-2:] == ["wrist", "wrist"]
     w.assembly.select("module", len(w.doc.robot.modules) - 1)
-    w.assembly.list.setFocus()
+    focus(w, qtbot, w.assembly.list)
     qtbot.keyClick(w.assembly.list, Qt.Key.Key_Delete)
     assert [m.type for m in w.doc.robot.modules][-1] == "wrist"
     assert len(w.doc.robot.modules) == 4

@@ -9,7 +9,7 @@ from PySide6.QtWidgets import QFileDialog, QToolBar
 
 from mbmap.module_library import RobotSpec
 
-from .test_refresh import EXAMPLES
+from .test_refresh import EXAMPLES, focus
 from .test_sweep_panel import swept  # noqa: F401  (the fixture)
 
 
@@ -25,6 +25,7 @@ def test_ctrl_z_in_a_field_undoes_the_committed_edit(make_window, qtbot, wait_sh
     w.assembly.select("module", 0)
     spin = w.param_form.fields["h_j"].spin
     before = w.doc.robot
+    focus(w, qtbot, spin)
     type_into(qtbot, spin, "420")
     edited = w.doc.robot
     assert edited != before
