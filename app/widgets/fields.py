@@ -23,9 +23,12 @@ class UnitSpinBox(QDoubleSpinBox):
 
     refusedText = Signal(str)
 
-    def __init__(self, si_unit: str, parent=None):
+    def __init__(self, si_unit: str, parent=None, **properties):
+        """`properties`: Qt properties set in order (minimum=…, maximum=…, value=…)."""
         super().__init__(parent)
         self.si_unit = si_unit
+        for name, value in properties.items():
+            getattr(self, f"set{name[0].upper()}{name[1:]}")(value)
 
     def _typed(self, text: str) -> str:
         """The text without the prefix (an axis name) and the suffix (the shown unit, which the

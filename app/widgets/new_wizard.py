@@ -2,7 +2,7 @@
 (numbers or names), then pick the first trajectory."""
 from __future__ import annotations
 
-from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFormLayout, QLabel, QLineEdit,
+from PySide6.QtWidgets import (QComboBox, QFormLayout, QLabel, QLineEdit,
                                QRadioButton, QVBoxLayout, QWizard, QWizardPage)
 
 from mbmap.engine.errors import MBMAPError
@@ -10,6 +10,7 @@ from mbmap.module_library import RobotSpec
 from mbmap.module_library.catalog import EXAMPLES
 
 from .. import bridge
+from .fields import UnitSpinBox
 from .trajectory_editor import TITLES, convert
 
 
@@ -72,8 +73,8 @@ class _TrajectoryPage(QWizardPage):
         self.kind = QComboBox()
         for k in ("quintic", "trapezoidal", "spline", "sinusoid"):
             self.kind.addItem(TITLES[k], k)
-        self.duration = QDoubleSpinBox(minimum=0.01, maximum=1e4, value=2.0, suffix=" s")
-        self.rate = QDoubleSpinBox(minimum=1, maximum=1e6, value=500, decimals=0, suffix=" Hz")
+        self.duration = UnitSpinBox("s", minimum=0.01, maximum=1e4, value=2.0, suffix=" s")
+        self.rate = UnitSpinBox("Hz", minimum=1, maximum=1e6, value=500, decimals=0, suffix=" Hz")
         form = QFormLayout(self)
         form.addRow("Kind", self.kind)
         form.addRow("Duration", self.duration)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFileDialog, QFormLayout, QHBoxLayout,
+from PySide6.QtWidgets import (QComboBox, QFileDialog, QFormLayout, QHBoxLayout,
                                QMessageBox, QPushButton, QSplitter, QTableWidget,
                                QTableWidgetItem, QVBoxLayout, QWidget)
 
@@ -17,7 +17,7 @@ from mbmap.engine.evaluate import joint_units
 
 from .. import bridge, units
 from ..messages import display_message
-from .fields import error_label
+from .fields import UnitSpinBox, error_label
 from .plot_style import CURVE_COLOURS, fit_time_axis, style_plot
 
 # kind -> per-joint columns (param, title, derivative or unit)
@@ -92,15 +92,16 @@ class TrajectoryEditor(QWidget):
         self.kind = QComboBox(toolTip="How the active joints move")
         for k in bridge.KINDS:
             self.kind.addItem(TITLES[k], k)
-        self.duration = QDoubleSpinBox(decimals=3, minimum=0.001, maximum=1e5, suffix=" s",
+        self.duration = UnitSpinBox("s", decimals=3, minimum=0.001, maximum=1e5, suffix=" s",
                                        singleStep=0.1, keyboardTracking=False,
                                        toolTip="Duration of the move [s]")
         self.sampling = QComboBox(toolTip="Sample the trajectory at a rate or with a number of samples")
         self.sampling.addItems(["rate [Hz]", "samples"])
-        self.samples = QDoubleSpinBox(decimals=0, minimum=2, maximum=1e7, keyboardTracking=False,
+        self.samples = UnitSpinBox("", decimals=0, minimum=2, maximum=1e7, keyboardTracking=False,
                                       toolTip="Sampling rate [Hz] or number of samples of a full run")
         self.table = QTableWidget()
-        self.table.setToolTip("Per-joint values in degrees (mm for prismatic joints); edit a cell")
+        self.table.setToolTip("Per-joint values in the units of View → Units (a value may be typed "
+                              "with its unit, e.g. 15 deg); edit a cell")
         self.add_wp = QPushButton("+ waypoint", toolTip="Append a waypoint (spline)")
         self.del_wp = QPushButton("− waypoint", toolTip="Remove the selected waypoint row")
         self.csv = QPushButton("CSV…", toolTip="Sampled positions from a CSV file: a header "

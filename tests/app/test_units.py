@@ -112,3 +112,11 @@ def test_units_preference_applies_to_fields_tables_plots_and_summary(
     w.assembly.select("boundary", 0)
     type_into(qtbot, w.connection_form.fields[0].spin, "0.5")     # radians now
     assert w.doc.robot.connections[0][0] == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("typed, seconds", [("2,5", 2.5), ("1500 ms", 1.5), ("3", 3.0)])
+def test_duration_reads_a_decimal_comma_and_units(make_window, qtbot, typed, seconds):
+    w = make_window(RobotSpec.from_sequence("2 3"))
+    w.docks["trajectory"].raise_()
+    type_into(qtbot, w.traj_editor.duration, typed)
+    assert w.doc.snapshot.trajectory.params["duration"] == pytest.approx(seconds)
