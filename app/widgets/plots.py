@@ -16,6 +16,7 @@ from .plot_style import fit_time_axis, pen, style_plot
 from .stale import ShowsResults, StaleMark
 
 _KEY = Qt.ItemDataRole.UserRole
+READOUT_HINT = "Hover for values · drag the orange cursor to scrub"
 STALE_BACKGROUND = "#e4e4e4"     # the plots' background while they show an earlier state
 
 
@@ -34,7 +35,7 @@ class PlotPanel(ShowsResults, QWidget):
         self.tree.setMinimumWidth(90)
         self.tree.setIndentation(10)
         self.view = pg.GraphicsLayoutWidget()
-        self.readout = QLabel("Hover for values · drag the orange cursor to scrub")
+        self.readout = QLabel(READOUT_HINT)
         self.readout.setStyleSheet("color: #333; padding: 1px 4px;")
         self.readout.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.readout.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
@@ -76,6 +77,7 @@ class PlotPanel(ShowsResults, QWidget):
         self.t = np.asarray(result["time"])
         if structure != self._structure:
             self._structure = structure
+            self.readout.setText(READOUT_HINT)       # values of other curves no longer apply
             self._fill_tree(cs, bool(model is not None and model.has_loops))
             self._rebuild()
         else:
