@@ -91,3 +91,24 @@ def test_opening_a_project_replaces_every_panel(make_window, monkeypatch, wait_s
     assert len(w.doc.snapshot.names) == 2
     assert_consistent(w)
     assert w.status.modified.text() == "no changes since opened"
+
+
+def test_a_failing_panel_is_reported_and_the_others_still_update(make_window, qtbot,
+                                                                  monkeypatch, wait_shown):
+    w = make_window()
+    new_project(w, monkeypatch, "2 3")
+    wait_shown(w)
+
+    def broken(*_a, **_k):
+        raise RuntimeError("cannot draw")
+    monkeypatch.setattr(w.actuator_form, "set_robot", broken)
+    activate_palette(w, qtbot, "wrist")
+    out = wait_shown(w)
+    display = [p for p in w.problems.problems if p.stage == "display"]
+    assert display and "actuators" in display[0].message and "cannot draw" in display[0].message
+    assert "error" in w.status.problems.text()
+    assert out.ok and w.plots.current and w.summary.current
+    names = tuple(w.doc.robot.build().active_names)
+    assert tuple(w.traj_editor.model.active_names) == names
+    assert [k.split("/", 1)[1] for k in w.plots.curves if k.startswith("q/")] == list(names)
+    assert w.summary.summary.n_samples == out.result.n_samples
