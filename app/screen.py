@@ -73,7 +73,7 @@ class Screen(QObject):
             ("sweeps", lambda: w.sweep_panel.robot_changed(robot)),
         ])
         for panel in self.result_panels:
-            panel.set_current(False, self._whose(w.outcome))
+            panel.set_current(False, self._whose(w.shown))
         if self.display_problems:
             self.show_problems()
         full = doc.full_result(snapshot.current)
