@@ -12,8 +12,11 @@ from mbmap.engine.errors import MBMAPError
 from mbmap.module_library import lookup
 
 from . import bridge, edits
-from .analysis import AnalysisService, stored_outcome
+from .analysis import AnalysisService
 from .file_actions import FileActions
+from .screen import Screen
+from .units_menu import make_units_menu
+from .undo_keys import DocumentUndoKeys, fixed_undo_buttons
 from .status import StatusBar
 from .widgets.actuator_form import ActuatorForm
 from .widgets.analysis_panel import AnalysisPanel
@@ -28,7 +31,7 @@ from .widgets.robot_form import RobotForm
 from .widgets.summary import SummaryPanel
 from .widgets.sweep_panel import SweepPanel
 from .widgets.trajectory_editor import TrajectoryEditor, adapt_trajectory
-from .widgets.trajectory_list import Row, TrajectoryList
+from .widgets.trajectory_list import TrajectoryList
 from .widgets.view3d import RobotView
 
 LAYOUT_VERSION = 3      # bumped when docks are added: an older saved layout is not restored
@@ -46,6 +49,8 @@ class MainWindow(QMainWindow):
         self.service = AnalysisService(self)
         self.model = None           # the last model that built
         self.outcome = None         # the last outcome shown
+        self.shown = None           # the last outcome whose results the result panels show
+        self.screen = Screen(self)
         self.selection = (MODULE, 0)
         self._joints = (None, None)  # (module types, active joint names) of the last build
         self._make_panels()
@@ -169,7 +174,9 @@ class MainWindow(QMainWindow):
         self.act["undo"] = self.doc.undo_stack.createUndoAction(self, "&Undo")
         self.act["undo"].setShortcut(K.Undo)
         self.act["redo"] = self.doc.undo_stack.createRedoAction(self, "&Redo")
-        self.act["redo"].setShortcuts([QKeySequence(K.Redo), QKeySequence("Ctrl+Y")])
+        self.act["redo"].setShortcuts(K.Redo)        # Ctrl+Shift+Z and Ctrl+Y on every platform
+        if QKeySequence("Ctrl+Shift+Z") not in self.act["redo"].shortcuts():
+            self.act["redo"].setShortcuts(self.act["redo"].shortcuts() + [QKeySequence("Ctrl+Shift+Z")])
         m.addAction(self.act["undo"])
         m.addAction(self.act["redo"])
         m.addSeparator()
@@ -184,12 +191,15 @@ class MainWindow(QMainWindow):
             m.addAction(dock.toggleViewAction())
         m.addSeparator()
         self._action("Reset &layout", self.reset_layout, None, "Put every panel back where it started", m)
+        self.units_actions = make_units_menu(self, m.addMenu("&Units"))
         m = mb.addMenu("&Help")
         self._action("&About MBMAP", self.files.about, None, "About MBMAP", m)
         tb = self.addToolBar("Main")
         tb.setObjectName("toolbar")
         for k in ("new", "open", "save", "undo", "redo", "run", "cancel", "play"):
             tb.addAction(self.act[k])
+        fixed_undo_buttons(tb, self.act["undo"], self.act["redo"])
+        self.undo_keys = DocumentUndoKeys(self)
         self.act["cancel"].setEnabled(False)
         self.files.update_recent_menu()
 
@@ -208,6 +218,10 @@ class MainWindow(QMainWindow):
         a.selected.connect(self._selected)
         self.param_form.paramEdited.connect(
             lambda i, n, v: d.edit_robot(d.robot.with_param(i, n, v), f"Edit {n} of module {i + 1}", f"param:{i}:{n}"))
+        self.param_form.paramRefused.connect(
+            lambda i, n, m: self.screen.refuse("parameters", m, i, n))
+        self.robot_form.valueRefused.connect(lambda key, m: self.screen.refuse(
+            "base/tool", f"{key.replace('.', ' ')}: {m}", parameter=key))
         self.param_form.paramReset.connect(
             lambda i, n: d.edit_robot(edits.reset_param(d.robot, i, n), f"Reset {n} of module {i + 1}"))
         self.param_form.paramsReplaced.connect(
@@ -278,25 +292,9 @@ class MainWindow(QMainWindow):
         if self._default_state is not None:
             self.restoreState(self._default_state, LAYOUT_VERSION)
 
-    # document -> panels
+    # document -> panels (app/screen.py)
     def _document_changed(self, snapshot):
-        robot = snapshot.robot
-        kind, index = self.selection
-        self.assembly.set_robot(robot, (kind, index))
-        self.robot_form.set_robot(robot)
-        self.actuator_form.set_robot(robot, self._joint_names(robot))
-        self.analysis_panel.set_robot(robot)
-        self.traj_editor.set_state(snapshot.trajectory, None)
-        self._refresh_editor()
-        full = self.doc.full_result(snapshot.current)
-        if full is not None:               # a full run of exactly these inputs: show it
-            self._show_outcome(stored_outcome(snapshot, full))
-        else:
-            self.service.request_preview(snapshot)
-            why = self.doc.unreadable.get(snapshot.current)
-            if why:
-                self.status.showMessage(f"The stored result cannot be read: {why}", 8000)
-        self._refresh_trajectories()
+        self.screen.document_changed(snapshot)
 
     def _joint_names(self, robot):
         """The active joints' names of `robot` (those of the last build with the same module
@@ -310,10 +308,7 @@ class MainWindow(QMainWindow):
         return self._joints[1]
 
     def _refresh_trajectories(self):
-        doc = self.doc
-        rows = [Row(name, spec.kind, *(bridge.trajectory_facts(spec) or (None, None)),
-                    doc.result_status(name)) for name, spec in doc.snapshot.trajectories]
-        self.traj_list.set_rows(rows, doc.snapshot.current)
+        self.screen.refresh_trajectories()
 
     def _selected(self, kind, index):
         self.selection = (kind, index)
@@ -400,28 +395,7 @@ class MainWindow(QMainWindow):
 
     # analysis -> panels
     def _show_outcome(self, out):
-        self.outcome = out
-        if out.model is not None:
-            self.model = out.model
-            self.analysis_panel.set_model(out.snapshot.robot, out.model)
-            if out.snapshot.trajectory == self.doc.snapshot.trajectory:
-                self.traj_editor.set_state(out.snapshot.trajectory, out.model)
-        self.problems.set_problems(out.problems)
-        self._mark_problems()
-        if out.ok:
-            label = (f"{out.snapshot.current}: "
-                     + (f"Preview ({out.result.n_samples} samples)" if out.preview
-                        else f"Full run ({out.result.n_samples} samples)"))
-            self.plots.set_result(out.result, out.model)
-            self.view3d.set_result(out.result, out.model)
-            self.summary.set_result(out.result, label)
-            self.status.info.setText(f"{label}: evaluated in {out.seconds * 1000:.0f} ms")
-        elif out.cancelled:
-            self.status.info.setText("Run cancelled; showing the previous results")
-        else:
-            self.status.info.setText("The robot or its trajectory has errors (see Problems); "
-                                     "showing the last valid results")
-        self.outcomeShown.emit(out)
+        self.screen.show_outcome(out)
 
     def run_full(self) -> bool:
         """Evaluate the whole selected trajectory in a worker thread."""
@@ -438,7 +412,7 @@ class MainWindow(QMainWindow):
         s = out.snapshot
         if out.ok:
             self.doc.results[s.current] = (s.robot, s.trajectory, out.result)
-        if s.current == self.doc.snapshot.current:
+        if s == self.doc.snapshot:
             self._show_outcome(out)
         else:
             done = "finished" if out.ok else "cancelled" if out.cancelled else "failed"
@@ -464,7 +438,7 @@ class MainWindow(QMainWindow):
         path = self.doc.path or "untitled"
         self.setWindowTitle(f"{name} — {path} [*] — MBMAP")
         self.setWindowModified(self.doc.dirty)
-        self.status.set_modified(self.doc.dirty)
+        self.status.set_modified(self.doc.dirty, self.doc.origin)
 
     def closeEvent(self, event):
         if not self.files.maybe_save():

@@ -65,7 +65,9 @@ class ModuleType:
                 upper = p.name[:-4] + "_max"
                 if upper in values and values[p.name] > values[upper]:
                     raise ModelError(f"{where}: parameter '{p.name}' ({values[p.name]:g}) exceeds "
-                                     f"'{upper}' ({values[upper]:g})")
+                                     f"'{upper}' ({values[upper]:g})", parameter=p.name,
+                                     quantity="parameter", value=values[p.name],
+                                     limit=values[upper], limit_of=upper, unit=p.unit)
 
     @classmethod
     def build(cls, values: dict | None = None, name: str | None = None, *,
@@ -80,11 +82,11 @@ class ModuleType:
             try:
                 structure = cls.structure(full, name)
             except ModelError as exc:
-                raise ModelError(f"module '{name}' ({cls.name}): {exc}") from None
+                raise ModelError(f"module '{name}' ({cls.name}): {exc}", **exc.facts()) from None
         for w in caught:
             if issubclass(w.category, PhysicsWarning):
-                warnings.warn(f"module '{name}' ({cls.name}): {w.message}", PhysicsWarning,
-                              stacklevel=stacklevel)
+                warnings.warn(PhysicsWarning(f"module '{name}' ({cls.name}): {w.message}",
+                                             **w.message.facts()), stacklevel=stacklevel)
             else:
                 warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         return structure

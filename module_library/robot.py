@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from mbmap.engine.base_motion import BaseMotion
-from mbmap.engine.errors import AssemblyError, ModelError
+from mbmap.engine.errors import AssemblyError, MBMAPError, ModelError
 from mbmap.engine.model import Model, Payload, Placement, assemble
 
 from .registry import lookup
@@ -68,11 +68,15 @@ class RobotSpec:
         return [f"{k + 1}_{m.type}" for k, m in enumerate(self.modules)]
 
     def structures(self, *, stacklevel: int = 2) -> list:
-        """Every module's structure; a PhysicsWarning names the module instance and points
-        `stacklevel` frames up (2: the caller of structures)."""
+        """Every module's structure; an MBMAPError carries the index of the module at fault,
+        a PhysicsWarning names the module instance and points `stacklevel` frames up (2: the
+        caller of structures)."""
         out = []
-        for m, label in zip(self.modules, self.instance_names()):
-            out.append(lookup(m.type).build(m.params, label, stacklevel=stacklevel + 1))
+        for k, (m, label) in enumerate(zip(self.modules, self.instance_names())):
+            try:
+                out.append(lookup(m.type).build(m.params, label, stacklevel=stacklevel + 1))
+            except MBMAPError as exc:
+                raise exc.add_facts(module=k)
         return out
 
     def build(self) -> Model:

@@ -12,6 +12,7 @@ from mbmap.module_library import lookup
 from mbmap.module_library.schema import DYNAMIC, KINEMATIC
 
 from .. import bridge, units
+from ..messages import display_message
 from .fields import BAD_FIELD, NumberField, error_label, reset_button
 
 
@@ -47,9 +48,11 @@ class _ChoiceField(QComboBox):
 
 class ParameterForm(QScrollArea):
     """Signals `paramEdited(module, name, value_si)`, `paramReset(module, name)`,
-    `paramsReplaced(module, params)` (a preset)."""
+    `paramsReplaced(module, params)` (a preset), `paramRefused(module, name, message)` (a typed
+    value the parameter's bounds or the unit reader refused; the document keeps the old one)."""
 
     paramEdited = Signal(int, str, float)
+    paramRefused = Signal(int, str, str)
     paramReset = Signal(int, str)
     paramsReplaced = Signal(int, dict)
 
@@ -138,6 +141,7 @@ class ParameterForm(QScrollArea):
                 field = NumberField(p.unit, tooltip=tooltip(p), error_label=err,
                                     check=lambda v, p=p, w=where: p.check(v, w))
                 field.edited.connect(lambda v, n=p.name: self._emit(n, v))
+                field.refused.connect(lambda m, n=p.name: self.paramRefused.emit(self.index, n, m))
             reset = reset_button(f"Reset {p.name} to its default ({tooltip(p).splitlines()[-1]})")
             reset.clicked.connect(lambda _c=False, n=p.name: self.paramReset.emit(self.index, n))
             grid.addWidget(name, row, 0)
@@ -168,14 +172,10 @@ class ParameterForm(QScrollArea):
         try:
             cls.validate(module.params, f"module '{self.index + 1}_{module.type}' ({module.type})")
         except MBMAPError as exc:
-            self.mark(str(exc))
+            self.mark(display_message(exc), exc.parameter)
 
     def mark(self, message: str, parameter: str | None = None) -> None:
-        """Show `message` next to the parameter it names (else at the top of the form)."""
-        import re
-        if parameter is None:
-            m = re.search(r"parameter '([^']+)'", message)
-            parameter = m.group(1) if m else None
+        """Show `message` next to `parameter` (else at the top of the form)."""
         if parameter in self.fields:
             self.fields[parameter].set_error(message)
             self.errors[parameter].setText(message)

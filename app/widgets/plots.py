@@ -12,12 +12,15 @@ from mbmap.engine.evaluate import joint_units
 
 from .. import units
 from ..curves import AXIS, GROUPS, curves, default_checked
-from .plot_style import pen, style_plot
+from .plot_style import fit_time_axis, pen, style_plot
+from .stale import ShowsResults, StaleMark
 
 _KEY = Qt.ItemDataRole.UserRole
+READOUT_HINT = "Hover for values · drag the orange cursor to scrub"
+STALE_BACKGROUND = "#e4e4e4"     # the plots' background while they show an earlier state
 
 
-class PlotPanel(QWidget):
+class PlotPanel(ShowsResults, QWidget):
     """`set_result(result, model)`; signal `timeChanged(t)` when the cursor is dragged;
     `set_time(t)` moves the cursor."""
 
@@ -32,7 +35,7 @@ class PlotPanel(QWidget):
         self.tree.setMinimumWidth(90)
         self.tree.setIndentation(10)
         self.view = pg.GraphicsLayoutWidget()
-        self.readout = QLabel("Hover for values · drag the orange cursor to scrub")
+        self.readout = QLabel(READOUT_HINT)
         self.readout.setStyleSheet("color: #333; padding: 1px 4px;")
         self.readout.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.readout.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
@@ -50,6 +53,8 @@ class PlotPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(split)
+        self.stale = StaleMark(layout, (self.readout,), on_grey=lambda on: self.view.setBackground(
+            STALE_BACKGROUND if on else "w"))
         self.curves = {}          # key -> Curve
         self.checked = {}         # key -> bool (kept across results)
         self.items = {}           # key -> PlotDataItem
@@ -58,6 +63,7 @@ class PlotPanel(QWidget):
         self.time = 0.0
         self.model = None
         self._structure = None
+        self._span, self._rebuilt = None, False
         self.tree.itemChanged.connect(self._tree_changed)
         self.view.scene().sigMouseMoved.connect(self._mouse_moved)
 
@@ -71,13 +77,23 @@ class PlotPanel(QWidget):
         self.t = np.asarray(result["time"])
         if structure != self._structure:
             self._structure = structure
+            self.readout.setText(READOUT_HINT)       # values of other curves no longer apply
             self._fill_tree(cs, bool(model is not None and model.has_loops))
             self._rebuild()
         else:
             for key, item in self.items.items():
                 item.setData(self.t, self.curves[key].values)
             self._draw_limits()
+        span = (float(self.t[0]), float(self.t[-1])) if len(self.t) else None
+        if span != self._span or self._rebuilt:
+            self._span, self._rebuilt = span, False      # a zoom is kept while the span stays
+            for plot in self.plots.values():
+                fit_time_axis(plot, self.t)
         self.updated.emit()
+
+    def forget_structure(self) -> None:
+        """Rebuild the plots at the next result (the Units preference changed)."""
+        self._structure = None
 
     def clear(self) -> None:
         self.curves, self.items, self._structure = {}, {}, None
@@ -175,6 +191,7 @@ class PlotPanel(QWidget):
             self.hairs.append(hair)
             self.plots[g] = plot
         self._draw_limits()
+        self._rebuilt = True
 
     def _draw_limits(self):
         """Dashed lines at the position limits of the plotted joints."""

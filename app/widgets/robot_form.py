@@ -11,6 +11,7 @@ from PySide6.QtWidgets import QFormLayout, QGroupBox, QLabel, QScrollArea, QVBox
 from mbmap.engine.base_motion import BaseMotion
 from mbmap.engine.model import Payload, Placement
 
+from .. import units
 from .fields import NumberField, VectorField, error_label
 
 
@@ -24,6 +25,7 @@ class RobotForm(QScrollArea):
     """Signal `robotEdited(new_robot, text, key)` for each accepted change."""
 
     robotEdited = Signal(object, str, str)
+    valueRefused = Signal(str, str)       # (field key, message): a typed value refused
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -71,9 +73,17 @@ class RobotForm(QScrollArea):
         self.setWidget(body)
         for key, field in self.f.items():
             field.edited.connect(lambda _v, k=key: self._edited(k))
-        hint = QLabel("Angles in degrees, lengths in mm; SI is stored.")
-        hint.setStyleSheet("color: #555;")
-        layout.addWidget(hint)
+            for number in getattr(field, "fields", [field]):
+                number.refused.connect(lambda m, k=key: self.valueRefused.emit(k, m))
+        self.hint = QLabel()
+        self.hint.setStyleSheet("color: #555;")
+        layout.addWidget(self.hint)
+        self.apply_units()
+
+    def apply_units(self) -> None:
+        """The hint names the Units preference (the fields follow it themselves)."""
+        self.hint.setText(f"Angles in {units.display('rad')[0]}, lengths in "
+                          f"{units.display('m')[0]}; SI is stored.")
 
     def set_robot(self, robot) -> None:
         self.robot = robot

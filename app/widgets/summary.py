@@ -5,12 +5,14 @@ from __future__ import annotations
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QLabel, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
+from .. import units
 from ..summary_data import summarize
+from .stale import ShowsResults, StaleMark
 
 _TIME = Qt.ItemDataRole.UserRole
 
 
-class SummaryPanel(QWidget):
+class SummaryPanel(ShowsResults, QWidget):
     """`set_result(result, label)`; double-clicking a row emits `timeRequested(t)` (its peak)."""
 
     timeRequested = Signal(float)
@@ -33,6 +35,7 @@ class SummaryPanel(QWidget):
         layout.addWidget(self.header)
         layout.addWidget(self.tree, 1)
         layout.addWidget(self.warnings)
+        self.stale = StaleMark(layout, (self.tree, self.header, self.warnings))
         self.tree.itemDoubleClicked.connect(self._double_clicked)
         self.summary = None
 
@@ -71,8 +74,8 @@ class SummaryPanel(QWidget):
         if s.closure is not None:
             res, tr, cond, tc, ang, ta = s.closure
             g = group("Loop closure")
-            for text, value, t in (("largest residual", f"{res * 1e3:.3g} mm", tr),
-                                   ("largest angular residual", f"{ang:.3g} rad", ta),
+            for text, value, t in (("largest residual", units.show(res, "m", 3), tr),
+                                   ("largest angular residual", units.show(ang, "rad", 3), ta),
                                    ("largest condition no.", f"{cond:.4g}", tc)):
                 it = QTreeWidgetItem([text, value, f"{t:.3f}"])
                 it.setData(0, _TIME, t)

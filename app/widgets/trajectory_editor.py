@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFileDialog, QFormLayout, QHBoxLayout,
+from PySide6.QtWidgets import (QComboBox, QFileDialog, QFormLayout, QHBoxLayout,
                                QMessageBox, QPushButton, QSplitter, QTableWidget,
                                QTableWidgetItem, QVBoxLayout, QWidget)
 
@@ -16,8 +16,9 @@ from mbmap.engine.errors import MBMAPError
 from mbmap.engine.evaluate import joint_units
 
 from .. import bridge, units
-from .fields import error_label
-from .plot_style import CURVE_COLOURS, style_plot
+from ..messages import display_message
+from .fields import UnitSpinBox, error_label
+from .plot_style import CURVE_COLOURS, fit_time_axis, style_plot
 
 # kind -> per-joint columns (param, title, derivative or unit)
 COLUMNS = {
@@ -91,15 +92,16 @@ class TrajectoryEditor(QWidget):
         self.kind = QComboBox(toolTip="How the active joints move")
         for k in bridge.KINDS:
             self.kind.addItem(TITLES[k], k)
-        self.duration = QDoubleSpinBox(decimals=3, minimum=0.001, maximum=1e5, suffix=" s",
+        self.duration = UnitSpinBox("s", decimals=3, minimum=0.001, maximum=1e5, suffix=" s",
                                        singleStep=0.1, keyboardTracking=False,
                                        toolTip="Duration of the move [s]")
         self.sampling = QComboBox(toolTip="Sample the trajectory at a rate or with a number of samples")
         self.sampling.addItems(["rate [Hz]", "samples"])
-        self.samples = QDoubleSpinBox(decimals=0, minimum=2, maximum=1e7, keyboardTracking=False,
+        self.samples = UnitSpinBox("", decimals=0, minimum=2, maximum=1e7, keyboardTracking=False,
                                       toolTip="Sampling rate [Hz] or number of samples of a full run")
         self.table = QTableWidget()
-        self.table.setToolTip("Per-joint values in degrees (mm for prismatic joints); edit a cell")
+        self.table.setToolTip("Per-joint values in the units of View → Units (a value may be typed "
+                              "with its unit, e.g. 15 deg); edit a cell")
         self.add_wp = QPushButton("+ waypoint", toolTip="Append a waypoint (spline)")
         self.del_wp = QPushButton("− waypoint", toolTip="Remove the selected waypoint row")
         self.csv = QPushButton("CSV…", toolTip="Sampled positions from a CSV file: a header "
@@ -151,9 +153,11 @@ class TrajectoryEditor(QWidget):
 
     # showing
     def set_state(self, spec, model) -> None:
-        """Show `spec`; `model` (or None: keep the last one) gives joints and limits. Nothing is
-        redrawn when neither the spec nor the joints and their limits changed."""
-        model = model if model is not None else self.model
+        """Show `spec`; `model` gives joints and limits (None: the robot does not build, no
+        preview). Nothing is redrawn when neither the spec nor the joints and their limits
+        changed."""
+        if model is not None and model.n_active != spec.n_joints:
+            model = None        # a trajectory of another robot: no joint names, no limits
         key = (spec, None if model is None else (model.active_names, model.coord_lower[:model.n_active].tobytes(),
                                                  model.coord_upper[:model.n_active].tobytes()))
         if key == getattr(self, "_shown", None):
@@ -178,6 +182,10 @@ class TrajectoryEditor(QWidget):
         self.add_wp.setVisible(spec.kind == "spline")
         self.del_wp.setVisible(spec.kind == "spline")
         self._draw_preview()
+
+    def forget_shown(self) -> None:
+        """Draw again at the next set_state (the Units preference changed)."""
+        self._shown = None
 
     def _units(self):
         n = len(self.spec.params.get("q0", self.spec.params.get("waypoints", [[0]])[0]))
@@ -229,12 +237,16 @@ class TrajectoryEditor(QWidget):
         t.resizeColumnsToContents()
 
     @staticmethod
-    def _cell_unit(what, joint_unit):
-        if what == "Hz":
-            return "Hz", 1.0
-        if what == "rad":
-            return units.display("rad")
-        return units.joint_display(joint_unit, what)
+    def _cell_si_unit(what, joint_unit) -> str:
+        """The SI unit of a cell: `what` is a derivative of the joint's position (0, 1, 2) or
+        a unit ("Hz", "rad")."""
+        if isinstance(what, str):
+            return what
+        return joint_unit + ("", "/s", "/s^2")[what]
+
+    @classmethod
+    def _cell_unit(cls, what, joint_unit):
+        return units.display(cls._cell_si_unit(what, joint_unit))
 
     def _draw_preview(self):
         for p in self.plots:
@@ -245,7 +257,7 @@ class TrajectoryEditor(QWidget):
         try:
             self.spec.generate(self.model)
         except (MBMAPError, KeyError, TypeError, ValueError) as exc:
-            self.message.setText(str(exc))       # e.g. where the trajectory leaves a limit
+            self.message.setText(display_message(exc))   # e.g. where it leaves a limit
             self.message.setVisible(True)
         try:
             tr = bridge.generate_unchecked(self.spec)
@@ -265,6 +277,7 @@ class TrajectoryEditor(QWidget):
                     for lim in (lo[j], up[j]):
                         if np.isfinite(lim):
                             plot.addItem(pg.InfiniteLine(lim * f, angle=0, pen=pg.mkPen(colour, style=Qt.PenStyle.DashLine, width=0.8)))
+            fit_time_axis(plot, tr.t)
             if d == 0:
                 shown = tr.q[:, :n] * np.array([units.joint_display(u)[1] for u in ju[:n]])
                 plot.setYRange(float(shown.min()), float(shown.max()), padding=0.25)
@@ -303,32 +316,36 @@ class TrajectoryEditor(QWidget):
 
     def _cell_changed(self, item):
         r, c = item.row(), item.column()
-        try:
-            shown = float(item.text())
-            if not math.isfinite(shown):
-                raise ValueError
-        except ValueError:
-            self.message.setText(f"row {r + 1}, column {c + 1}: '{item.text()}' is not a number")
-            self.message.setVisible(True)
-            return
         ju, _ = self._units()
-        p = {k: (np.array(v, dtype=float) if isinstance(v, (list, tuple, np.ndarray)) else v)
-             for k, v in self.spec.params.items()}
-        if self.spec.kind in COLUMNS:
-            key, title, what = COLUMNS[self.spec.kind][c]
-            n = self.table.rowCount()
-            vals = _per_joint(p[key], n).copy()
-            vals[r] = shown / self._cell_unit(what, ju[r] if r < len(ju) else "rad")[1]
-            p[key] = vals
-            text = f"Trajectory {key}, joint {r + 1}"
-        elif self.spec.kind == "spline":
-            if c == 0:
-                p["times"][r] = shown
-            else:
-                p["waypoints"][r, c - 1] = shown / units.joint_display(ju[c - 1] if c - 1 < len(ju) else "rad")[1]
-            text = f"Trajectory waypoint {r + 1}"
+        kind = self.spec.kind
+        if kind in COLUMNS:
+            key, title, what = COLUMNS[kind][c]
+            si_unit = self._cell_si_unit(what, ju[r] if r < len(ju) else "rad")
+        elif kind == "spline":
+            si_unit = "s" if c == 0 else (ju[c - 1] if c - 1 < len(ju) else "rad")
         else:
             return
+        try:
+            value = units.parse(item.text(), si_unit)
+            if not math.isfinite(value):
+                raise units.UnitError(f"'{item.text()}' is not a finite number")
+        except units.UnitError as exc:
+            self.message.setText(f"row {r + 1}, column {c + 1}: {exc}")
+            self.message.setVisible(True)
+            return
+        p = {k: (np.array(v, dtype=float) if isinstance(v, (list, tuple, np.ndarray)) else v)
+             for k, v in self.spec.params.items()}
+        if kind in COLUMNS:
+            vals = _per_joint(p[key], self.table.rowCount()).copy()
+            vals[r] = value
+            p[key] = vals
+            text = f"Trajectory {key}, joint {r + 1}"
+        else:
+            if c == 0:
+                p["times"][r] = value
+            else:
+                p["waypoints"][r, c - 1] = value
+            text = f"Trajectory waypoint {r + 1}"
         self._emit({k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in p.items()},
                    text, f"traj.cell.{r}.{c}")
 
