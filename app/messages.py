@@ -13,6 +13,8 @@ def display_message(exc) -> str:
     """`exc`'s message in display units (str(exc) when its facts do not say enough)."""
     quantity, value, limit, unit = (getattr(exc, k, None)
                                     for k in ("quantity", "value", "limit", "unit"))
+    if quantity == "closure residual" and None not in (value, unit):
+        return _closure_message(exc)
     if None in (quantity, value, limit, unit):
         return str(exc)
     above = abs(value) > abs(limit) if quantity in ("velocity", "acceleration") else value > limit
@@ -32,3 +34,12 @@ def display_message(exc) -> str:
         return (f"{where}parameter '{exc.parameter}' = {shown_value} is outside its bounds "
                 f"({side} bound {shown_limit})")
     return str(exc)
+
+
+def _closure_message(exc) -> str:
+    """A loop that cannot close, with its residual in display units."""
+    where = f"module {exc.module + 1}: " if getattr(exc, "module", None) is not None else ""
+    when = f" at t = {exc.time:.6g} s" if getattr(exc, "time", None) is not None else ""
+    return (f"{where}the loop cannot close{when} (closure residual "
+            f"{units.show(exc.value, exc.unit, 3)}): links too short or the motion leaves the "
+            "mechanism's range")

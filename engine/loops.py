@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import AssemblyError, ConditioningWarning, SingularityError
+from .errors import AssemblyError, ConditioningWarning, MBMAPError, SingularityError
 from .model import REVOLUTE, Model, ModuleInfo
 from .planar_closure import closure_kernel
 from .smallmat import condition_1norm, matmul, matvec
@@ -30,6 +30,15 @@ MARCH_STEP = 0.05           # active motion [rad or m] between continuation anch
 
 def _at(times, i) -> str:
     return f"t = {times[i]:.6g} s" if times is not None else f"sample {i}"
+
+
+def _time(times, i) -> float | None:
+    return float(times[i]) if times is not None else None
+
+
+def _axis_rows(structure) -> np.ndarray:
+    """(m,) bool: the closure rows of axis cuts (angles [rad]); the other rows are lengths [m]."""
+    return np.repeat([c.kind == "axis" for c in structure.cuts], 2)
 
 
 def _idx(index, i):
@@ -106,13 +115,17 @@ def _newton(kernel, info, qa, qp, times, index=None, strict=True):
     closed = (err <= tol) & ~failed
     if strict and not closed.all():
         first = int(np.nonzero(~closed)[0][0])
+        at, t = _at(times, _idx(index, first)), _time(times, _idx(index, first))
         if err[first] <= 1e-6 * kernel.scale:      # closed, but Newton met a singular Jacobian
             raise SingularityError(f"module '{info.name}': the loop's passive-joint Jacobian is "
-                                   f"singular at {_at(times, _idx(index, first))}")
+                                   f"singular at {at}", quantity="singular pose", time=t)
+        row = int(np.argmax(np.abs(res[:, first])))
+        unit = "rad" if _axis_rows(info.structure)[row] else "m"
         raise AssemblyError(
-            f"module '{info.name}': the loop cannot close at {_at(times, _idx(index, first))} "
-            f"(closure residual {err[first]:.3g} after {it} Newton iterations): links too short "
-            f"or the motion leaves the mechanism's range ({int((~closed).sum())} sample(s) affected)")
+            f"module '{info.name}': the loop cannot close at {at} "
+            f"(closure residual {err[first]:.3g} {unit} after {it} Newton iterations): links too "
+            f"short or the motion leaves the mechanism's range ({int((~closed).sum())} sample(s) "
+            "affected)", quantity="closure residual", value=float(err[first]), unit=unit, time=t)
     return q, res, jac, it, closed
 
 
@@ -192,11 +205,14 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
     kernel = closure_kernel(st)
     qa_n = np.ascontiguousarray(qa.T)
     n, k = qa_n.shape
-    if st.assembly_guess is not None:
-        guess, iters = np.asarray(st.assembly_guess(qa_n), dtype=float).reshape(n, -1), 0
-    else:
-        guess, iters = _continuation(kernel, info, qa_n, times, warm)
-    q_mod, res, jac, it, closed = _newton(kernel, info, qa_n, guess, times, strict=strict)
+    try:
+        if st.assembly_guess is not None:
+            guess, iters = np.asarray(st.assembly_guess(qa_n), dtype=float).reshape(n, -1), 0
+        else:
+            guess, iters = _continuation(kernel, info, qa_n, times, warm)
+        q_mod, res, jac, it, closed = _newton(kernel, info, qa_n, guess, times, strict=strict)
+    except MBMAPError as exc:
+        raise exc.add_facts(module=index)
     _unwrap_passive(model, info, q_mod[:, k:], warm)
     qp = q_mod[:, k:]
     Jp = jac[:, k:]
@@ -208,17 +224,21 @@ def solve_module(model: Model, index: int, qa, qda, qdda, *, times=None, warm=No
     elif not np.all(cond < COND_FAIL):
         i = int(np.nonzero(~(cond < COND_FAIL))[0][0])
         raise SingularityError(f"module '{info.name}': the mechanism is at a singular pose at "
-                               f"{_at(times, i)} (passive-Jacobian condition number {cond[i]:.3g})")
+                               f"{_at(times, i)} (passive-Jacobian condition number {cond[i]:.3g})",
+                               module=index, quantity="condition number", value=float(cond[i]),
+                               limit=COND_FAIL, unit="", time=_time(times, i))
     if strict and np.any(cond > COND_WARN):
         i = int(np.argmax(cond))
-        warnings.warn(f"module '{info.name}': close to a singular pose, condition number "
-                      f"{cond[i]:.3g} at {_at(times, i)}", ConditioningWarning, stacklevel=4)
+        warnings.warn(ConditioningWarning(
+            f"module '{info.name}': close to a singular pose, condition number {cond[i]:.3g} at "
+            f"{_at(times, i)}", module=index, quantity="condition number", value=float(cond[i]),
+            limit=COND_WARN, unit="", time=_time(times, i)), stacklevel=4)
     G = np.negative(matmul(Jp_inv, jac[:, :k]))                     # (m, k, n)
     qd_p = matvec(G, qda)
     bias = kernel.bias(q_mod, np.concatenate([qda, qd_p]).T)
     qdd_p = matvec(G, qdda)
     qdd_p -= matvec(Jp_inv, bias)
-    axis_rows = np.repeat([c.kind == "axis" for c in st.cuts], 2)
+    axis_rows = _axis_rows(st)
     err = np.abs(res)
     return ModuleClosure(index, info.name, info.active, info.passive, qp.T.copy(), qd_p, qdd_p,
                          G, Jp_inv, err.max(axis=0), cond, max(iters, it), q_mod,

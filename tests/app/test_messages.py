@@ -68,3 +68,23 @@ def test_display_message_without_facts_is_the_message():
         assert display_message(e) == "joint 'j': velocity -2 rad/s exceeds the limit -1 rad/s at t = 0.5 s"
     finally:
         units.set_preference(**units.DEFAULT)
+
+
+def test_loop_that_cannot_close_names_module_time_and_residual_in_display_units():
+    import numpy as np
+
+    from mbmap.engine.errors import AssemblyError
+    from mbmap.engine.evaluate import evaluate
+
+    # a four-bar whose crank outgrows its coupler: the loop opens between 0.6 and 1 rad
+    model = RobotSpec.from_sequence("6").with_param(0, "r2", 0.2).with_param(0, "r1", 0.14).build()
+    t = np.linspace(0.0, 1.0, 11)
+    q = np.linspace(0.0, 1.0, 11)[:, None]
+    with pytest.raises(AssemblyError) as info:
+        evaluate(model, t, q, 0 * q, 0 * q)
+    e = info.value
+    assert (e.module, e.quantity, e.unit, e.time) == (0, "closure residual", "m", 0.9)
+    assert f"closure residual {e.value:.3g} m" in str(e)
+    shown = display_message(e)
+    assert shown.startswith("module 1: the loop cannot close at t = 0.9 s")
+    assert f"{e.value * 1000:.3g} mm" in shown
