@@ -14,6 +14,8 @@ from mbmap.engine.model import FIXED, REVOLUTE, Model
 from mbmap.engine.kinematics import zero_placement
 
 from .atomic import atomic_path
+from .export_check import check_loads
+from .export_inertia import exported_inertial
 from .urdf import link_name
 
 
@@ -49,10 +51,13 @@ def to_mjcf(model: Model, name: str = "robot", *, timestep: float = 1e-3) -> str
             if np.isfinite(lo) and np.isfinite(hi):
                 attrs["range"] = _f([lo, hi])
             ET.SubElement(body, "joint", **attrs)
-        I = model.inertia[b]
-        if model.mass[b] > 0 or np.any(I):
-            ET.SubElement(body, "inertial", pos=_f(model.com[b]), mass=f"{max(model.mass[b], 1e-12):.17g}",
+        inertial = exported_inertial(model, b)
+        if not inertial.empty:
+            I = inertial.inertia
+            ET.SubElement(body, "inertial", pos=_f(inertial.com), mass=f"{inertial.mass:.17g}",
                           fullinertia=_f([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]))
+            if inertial.note:
+                body.append(ET.Comment(f" {inertial.note} "))
         pts = model.sketch[b]
         for a, c in zip(pts[:-1], pts[1:]):
             if np.linalg.norm(c - a) > 1e-9:
@@ -77,8 +82,11 @@ def to_mjcf(model: Model, name: str = "robot", *, timestep: float = 1e-3) -> str
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
-def export_mjcf(model: Model, path, name: str = "robot") -> None:
+def export_mjcf(model: Model, path, name: str = "robot", *, check: bool = True) -> None:
+    """Write the MJCF atomically; with `check`, MuJoCo (when installed) must compile it first."""
     text = to_mjcf(model, name)
     with atomic_path(path, "MJCF") as tmp:
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
+        if check:
+            check_loads(tmp, path, "MJCF")

@@ -21,6 +21,8 @@ from mbmap.engine.model import FIXED, PRISMATIC, REVOLUTE, Model
 from mbmap.engine.kinematics import zero_placement
 
 from .atomic import atomic_path
+from .export_check import check_loads
+from .export_inertia import exported_inertial
 
 JOINT_EFFORT, JOINT_VELOCITY = 1e6, 1e3     # URDF requires them; MBMAP does not limit them
 
@@ -50,11 +52,11 @@ def _origin(parent, position, rotation):
     ET.SubElement(parent, "origin", xyz=_fmt(position), rpy=_fmt(rpy(rotation)))
 
 
-def _inertial(link, mass, com, inertia):
+def _inertial(link, inertial):
     el = ET.SubElement(link, "inertial")
-    ET.SubElement(el, "origin", xyz=_fmt(com), rpy="0 0 0")
-    ET.SubElement(el, "mass", value=f"{float(mass):.17g}")
-    I = inertia
+    ET.SubElement(el, "origin", xyz=_fmt(inertial.com), rpy="0 0 0")
+    ET.SubElement(el, "mass", value=f"{inertial.mass:.17g}")
+    I = inertial.inertia
     ET.SubElement(el, "inertia", ixx=f"{I[0, 0]:.17g}", ixy=f"{I[0, 1]:.17g}", ixz=f"{I[0, 2]:.17g}",
                   iyy=f"{I[1, 1]:.17g}", iyz=f"{I[1, 2]:.17g}", izz=f"{I[2, 2]:.17g}")
 
@@ -95,7 +97,10 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
     links = [link_name(b) for b in model.body_names]
     for b, lname in enumerate(links):
         link = ET.SubElement(robot, "link", name=lname)
-        _inertial(link, model.mass[b], model.com[b], model.inertia[b])
+        inertial = exported_inertial(model, b)
+        _inertial(link, inertial)
+        if inertial.note:
+            link.append(ET.Comment(f" {inertial.note} "))
         if len(model.sketch[b]) > 1:
             _visuals(link, model.sketch[b], float(model.radius[b]))
         kind = model.kind[b]
@@ -152,13 +157,16 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
     return ET.tostring(robot, encoding="unicode", xml_declaration=True) + "\n", loops
 
 
-def export_urdf(model: Model, path, name: str = "robot") -> list[str]:
-    """Write the URDF (and, for closed chains, `<path>.loops.json`) atomically; returns paths."""
+def export_urdf(model: Model, path, name: str = "robot", *, check: bool = True) -> list[str]:
+    """Write the URDF (and, for closed chains, `<path>.loops.json`) atomically; returns paths.
+    With `check`, MuJoCo and Pinocchio (those installed) must load it first."""
     text, loops = to_urdf(model, name)
     written = [os.fspath(path)]
     with atomic_path(path, "URDF") as tmp:
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
+        if check:
+            check_loads(tmp, path, "URDF")
     if loops["cuts"]:
         side = os.fspath(path) + ".loops.json"
         with atomic_path(side, "loop description") as tmp:

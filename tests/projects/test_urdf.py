@@ -14,6 +14,7 @@ from mbmap.engine.evaluate import evaluate  # noqa: E402
 from mbmap.engine.actuator_space import mass_matrix, tree_mass_matrix  # noqa: E402
 from mbmap.module_library.catalog import puma560_from_dh, scara, t3_776  # noqa: E402
 from mbmap.projects.cli import main  # noqa: E402
+from mbmap.projects.export_inertia import as_exported  # noqa: E402
 from mbmap.projects.urdf import export_urdf, link_name  # noqa: E402
 from tests.engine.test_against_pinocchio import random_serial_robot  # noqa: E402
 
@@ -61,8 +62,9 @@ def test_serial_robot_round_trip(tmp_path, make):
     q[:, [model.kind[b] == 2 for b in model.coord_body[:model.n_active]]] = 0.1
     qd, qdd = rng.normal(size=q.shape), rng.normal(size=q.shape)
     res = evaluate(model, np.arange(8.0), q, qd, qdd)
-    tau = inverse_dynamics(model, q, qd, qdd)
-    M = mass_matrix(model, q)
+    written = as_exported(model)       # realisable inertias (projects/export_inertia.py)
+    tau = inverse_dynamics(written, q, qd, qdd)
+    M = mass_matrix(written, q)
     for k in range(8):
         pin.forwardKinematics(pm, pd, q_of(q[k]))
         pin.updateFramePlacements(pm, pd)

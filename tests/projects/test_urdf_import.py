@@ -9,6 +9,7 @@ from mbmap.engine.errors import ProjectFileError
 from mbmap.engine.measures import tool_kinematics
 from mbmap.module_library.catalog import puma560_from_dh, scara
 from mbmap.projects.cli import main
+from mbmap.projects.export_inertia import as_exported
 from mbmap.projects.urdf import export_urdf
 from mbmap.projects.urdf_import import robot_from_urdf
 
@@ -27,7 +28,8 @@ def test_round_trip_through_urdf(tmp_path, make):
     prism = [model.kind[b] == 2 for b in model.coord_body[:model.n_active]]
     q[:, prism] = 0.1
     qd, qdd = rng.normal(size=q.shape), rng.normal(size=q.shape)
-    tau, tau_back = inverse_dynamics(model, q, qd, qdd), inverse_dynamics(back, q, qd, qdd)
+    # the URDF carries physically realisable inertias (projects/export_inertia.py)
+    tau, tau_back = inverse_dynamics(as_exported(model), q, qd, qdd), inverse_dynamics(back, q, qd, qdd)
     assert np.abs(tau - tau_back).max() <= 1e-9 * np.abs(tau).max()
     a, b = tool_kinematics(model, q), tool_kinematics(back, q)
     assert np.abs(a["position"] - b["position"]).max() <= 1e-12
