@@ -11,8 +11,9 @@ from __future__ import annotations
 import os
 import sys
 
-EXAMPLE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                       "resources", "examples", "t3_776.h5")
+from mbmap.examples import example_path
+
+EXAMPLE = os.fspath(example_path("t3_776.h5"))      # package data, installed with MBMAP
 
 
 def _quiet_offscreen_notes():

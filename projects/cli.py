@@ -1,10 +1,13 @@
 """The `mbmap` command line: new, run, info, export, import-csv, compare, simulate, analyze,
-sweep, gui.
+sweep, gui, modules, schema.
 
-Exit codes: 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable file, bad
-arguments), with one line on stderr naming what is wrong and where; 1 internal failure (a bug:
-the traceback is printed); 3 the desktop app is not available; 130 interrupted. A failed
-command leaves every existing file as it was.
+Exit codes (docs/cli.md): 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable
+file, a value out of range), with one line on stderr naming what is wrong and where; 64 a usage
+error (an unknown option, a missing argument: the command line itself is malformed); 1
+internal failure (a bug: the traceback is printed); 3 the desktop app is not available; 130
+interrupted; 141 standard output closed (a pipe reader such as `head` stopped), silently. A
+failed command leaves every existing file as it was. Every command takes -q/--quiet; an
+output file given as `-` is written to standard output.
 """
 from __future__ import annotations
 
@@ -20,7 +23,12 @@ import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
+from . import cli_catalog
+from .cli_output import output_path, silence_closed_pipe, writes_to_stdout
+from .version import MBMAP_VERSION
+
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+EXIT_USAGE = 64                    # sysexits.h EX_USAGE: the command line is malformed
 
 
 class _ArgError(Exception):
@@ -35,6 +43,7 @@ class _Parser(argparse.ArgumentParser):
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="mbmap", description="MBMAP, the Module Based Manipulator Analysis Package: "
                 "project files, headless runs and exports.")
+    p.add_argument("--version", action="version", version=f"mbmap {MBMAP_VERSION}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     s = sub.add_parser("new", help="create a project file with a default trajectory")
@@ -143,12 +152,18 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--screenshot", metavar="OUT.png", help="render the window to OUT.png and exit")
     s.add_argument("--dock", metavar="NAME", help="bring this panel to the front, e.g. sweeps")
     s.set_defaults(func=_cmd_gui)
+    cli_catalog.add_commands(sub)
+    for command in sub.choices.values():
+        if not any("--quiet" in a.option_strings for a in command._actions):
+            command.add_argument("--quiet", "-q", action="store_true",
+                                 help="print nothing but errors (and requested output)")
     return p
 
 
 def _out(args, text: str) -> None:
+    """A progress or success message: on stdout, or on stderr when stdout carries a file."""
     if not getattr(args, "quiet", False):
-        print(text)
+        print(text, file=sys.stderr if getattr(args, "stdout_taken", False) else sys.stdout)
 
 
 # ---------------------------------------------------------------- commands
@@ -215,7 +230,7 @@ def _cmd_run(args) -> int:
 def _cmd_info(args) -> int:
     from .info import describe
     text, problem = describe(args.project)
-    print(text)
+    _out(args, text)
     if problem:
         raise problem
     return EXIT_OK
@@ -243,32 +258,42 @@ def _same_file(a, b) -> bool:
 
 
 def _cmd_export(args) -> int:
-    from . import csv_io, h5file, robot_json
+    from . import h5file
     out = args.csv or args.h5 or args.robot_json or args.urdf or args.mjcf
     if _same_file(out, args.project):
         raise ProjectFileError(f"{out}: is the project file itself; choose another output file")
     project = h5file.load_project(args.project)
+    args.stdout_taken = writes_to_stdout(out)
+    suffix = next(ext for given, ext in ((args.csv, ".csv"), (args.h5, ".h5"), (args.robot_json, ".json"),
+                                         (args.urdf, ".urdf"), (args.mjcf, ".xml")) if given)
+    with output_path(out, suffix) as path:
+        _export_to(args, project, path, out)
+    return EXIT_OK
+
+
+def _export_to(args, project, path, out) -> None:
+    from . import csv_io, h5file, robot_json
     if args.robot_json:
-        robot_json.save(project.robot, out)
+        robot_json.save(project.robot, path)
         _out(args, f"{out}: robot description '{project.robot.name}'")
     elif args.mjcf:
         from .mjcf import export_mjcf
-        export_mjcf(project.robot.build(), out, project.robot.name)
+        export_mjcf(project.robot.build(), path, project.robot.name)
         _out(args, f"{out}: robot '{project.robot.name}' as MJCF")
     elif args.urdf:
         from .urdf import export_urdf
-        written = export_urdf(project.robot.build(), out, project.robot.name)
-        _out(args, f"{', '.join(written)}: robot '{project.robot.name}' as URDF")
+        written = export_urdf(project.robot.build(), path, project.robot.name)
+        shown = [out] if path != out else written
+        _out(args, f"{', '.join(shown)}: robot '{project.robot.name}' as URDF")
     elif args.h5:
-        names = h5file.export_results(args.project, out, None if args.result is None else [args.result])
+        names = h5file.export_results(args.project, path, None if args.result is None else [args.result])
         _out(args, f"{out}: results {', '.join(names)}")
     else:
         name = _pick_result(project, args.result)
         fields = None if not args.fields else [f.strip() for f in args.fields.split(",") if f.strip()]
-        headers = csv_io.export_result_csv(args.project, name, out, fields)
+        headers = csv_io.export_result_csv(args.project, name, path, fields)
         _out(args, f"{out}: result '{name}', {project.results[name].n_samples} rows, "
                    f"{len(headers)} columns")
-    return EXIT_OK
 
 
 def _cmd_import_csv(args) -> int:
@@ -291,8 +316,8 @@ def _cmd_import_csv(args) -> int:
         raise type(exc)(f"{args.csv}: {exc}") from None
     project.add_trajectory(name, spec)
     save_project(project, args.project)
-    print(f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
-          f"{traj.duration:g} s)")
+    _out(args, f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
+               f"{traj.duration:g} s)")
     return EXIT_OK
 
 
@@ -326,16 +351,18 @@ def _cmd_compare(args) -> int:
     if args.duration is not None and not args.duration > 0:
         raise MBMAPError(f"--duration must be > 0 s, got {args.duration}")
     rows = compare.compare(candidates, task)
-    print(compare.table(rows))
+    args.stdout_taken = writes_to_stdout(args.csv)
+    _out(args, compare.table(rows))
     if args.csv:
-        compare.write_csv(rows, args.csv)
+        with output_path(args.csv, ".csv") as path:
+            compare.write_csv(rows, path)
     return EXIT_OK
 
 
 def _cmd_simulate(args) -> int:
     from .simulation import simulate_into_project
     sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track)
-    print(f"{args.project}: simulated {args.duration:g} s ({sim.n_evaluations} dynamics "
+    _out(args, f"{args.project}: simulated {args.duration:g} s ({sim.n_evaluations} dynamics "
           f"evaluations, closure residual ≤ {sim.closure_residual.max():.2g} m) into trajectory "
           f"'{args.name}' with its results")
     return EXIT_OK
@@ -350,16 +377,16 @@ def _cmd_analyze(args) -> int:
             raise MBMAPError(f"--reach: needs at least 1 sample, got {args.reach}")
         ws = analysis_store.store_reach_map(args.project, args.reach)
         valid = int(ws["valid"].sum())
-        print(f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
-              f"tool point {float(np.max(np.linalg.norm(ws['points'][ws['valid']], axis=1), initial=0)):.4g} m")
+        _out(args, f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
+                   f"tool point {float(np.max(np.linalg.norm(ws['points'][ws['valid']], axis=1), initial=0)):.4g} m")
     if args.payload_limits is not None:
         try:
             limits = [float(x) for x in args.payload_limits.split(",")]
         except ValueError:
             raise MBMAPError(f"--payload-limits: not numbers: {args.payload_limits!r}") from None
         cap = analysis_store.store_payload_capacity(args.project, limits, args.trajectory)
-        print(f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
-              f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
+        _out(args, f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
+                   f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
     return EXIT_OK
 
 
@@ -371,12 +398,14 @@ def _cmd_sweep(args) -> int:
     if args.list:
         for name in sweep_names(args.project):
             tab = read_sweep(args.project, name)
-            print(f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
-                  f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
+            _out(args, f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
+                       f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
         return EXIT_OK
     if args.export_definition:
         tab = read_sweep(args.project, args.name)
-        write_definition(tab.definition_text, args.export_definition)
+        args.stdout_taken = writes_to_stdout(args.export_definition)
+        with output_path(args.export_definition, ".json") as path:
+            write_definition(tab.definition_text, path)
         _out(args, f"{args.export_definition}: definition of sweep {tab.name!r}")
         return EXIT_OK
     if args.delete:
@@ -457,7 +486,7 @@ def main(argv=None) -> int:
                             f"(see 'mbmap {args.command} --help')")
     except _ArgError as exc:
         print(_one_line(exc), file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return EXIT_USAGE
     except SystemExit as exc:                  # --help, --version
         return exc.code if isinstance(exc.code, int) else EXIT_OK
     where = f"mbmap {args.command}"
@@ -469,6 +498,8 @@ def main(argv=None) -> int:
         except MBMAPError as exc:
             print(f"{where}: error: {_one_line(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT
+        except BrokenPipeError:                # the reader of our output went away
+            return silence_closed_pipe()
         except OSError as exc:                 # a file problem no layer translated
             name = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
             print(f"{where}: error: {name}{exc.strerror or _one_line(exc)}", file=sys.stderr)

@@ -371,6 +371,9 @@ def export_without_target(d, t, mp):
     return ["export", _copy(t, d)]
 
 
+USAGE_ERRORS = {"bad_arguments", "export_without_target"}
+
+
 def test_at_least_25_distinct_cases():
     assert len(CASES) >= 25
 
@@ -382,7 +385,8 @@ def test_bad_input(name, tmp_path, templates, monkeypatch, cli):
     before = file_hashes(tmp_path)
     code, out, err = cli(*argv)
     monkeypatch.undo()
-    assert code == 2, (code, out, err)
+    # a malformed command line is a usage error (64), anything else bad input (2)
+    assert code == (64 if name in USAGE_ERRORS else 2), (code, out, err)
     assert err.endswith("\n") and err.count("\n") == 1, err          # one line
     assert "Traceback" not in err and err.startswith("mbmap ")
     for fragment in fragments:
