@@ -16,14 +16,15 @@ import dataclasses
 import importlib
 import os
 import sys
+import logging
 import traceback
-import warnings
 
 import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
 from . import cli_catalog
+from .cli_logging import command_output
 from .cli_output import output_path, silence_closed_pipe, writes_to_stdout
 from .version import MBMAP_VERSION
 
@@ -44,6 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="mbmap", description="MBMAP, the Module Based Manipulator Analysis Package: "
                 "project files, headless runs and exports.")
     p.add_argument("--version", action="version", version=f"mbmap {MBMAP_VERSION}")
+    p.add_argument("--verbose", "-v", action="count", default=0,
+                   help="log what runs, files and sweeps do (-vv: in detail)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     s = sub.add_parser("new", help="create a project file with a default trajectory")
@@ -157,7 +160,14 @@ def _parser() -> argparse.ArgumentParser:
         if not any("--quiet" in a.option_strings for a in command._actions):
             command.add_argument("--quiet", "-q", action="store_true",
                                  help="print nothing but errors (and requested output)")
+        command.add_argument("--verbose", "-v", action="count", default=argparse.SUPPRESS,
+                             help="log what runs, files and sweeps do (-vv: in detail)")
     return p
+
+
+def _progress(args, label: str, unit: str = "sample"):
+    from .progress import Progress
+    return Progress(label, unit, enabled=not getattr(args, "quiet", False))
 
 
 def _out(args, text: str) -> None:
@@ -209,15 +219,18 @@ def _cmd_new(args) -> int:
     _out(args, f"{args.out}: new project, robot '{robot.name}' ({len(robot.modules)} modules), "
                f"trajectory 'default' ({spec.kind}, {spec.params['duration']:g} s at {spec.rate:g} Hz)")
     if args.run:
-        infos = run_project(args.out, ["default"])
+        bar = _progress(args, "new --run")
+        try:
+            infos = run_project(args.out, ["default"], progress=bar)
+        finally:
+            bar.close()
         _out(args, f"{args.out}: computed 'default' ({infos['default'].n_samples} samples)")
     return EXIT_OK
 
 
 def _cmd_run(args) -> int:
-    from .progress import ProgressBar
     from .runner import run_project
-    bar = ProgressBar(sys.stderr, enabled=False if args.quiet else None)
+    bar = _progress(args, "run")
     try:
         infos = run_project(args.project, args.trajectory, progress=bar, jacobian=args.jacobian)
     finally:
@@ -350,7 +363,11 @@ def _cmd_compare(args) -> int:
         task = dc.replace(task, duration=args.duration)
     if args.duration is not None and not args.duration > 0:
         raise MBMAPError(f"--duration must be > 0 s, got {args.duration}")
-    rows = compare.compare(candidates, task)
+    bar = _progress(args, "compare", "candidate")
+    try:
+        rows = compare.compare(candidates, task, progress=bar)
+    finally:
+        bar.close()
     args.stdout_taken = writes_to_stdout(args.csv)
     _out(args, compare.table(rows))
     if args.csv:
@@ -361,7 +378,12 @@ def _cmd_compare(args) -> int:
 
 def _cmd_simulate(args) -> int:
     from .simulation import simulate_into_project
-    sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track)
+    bar = _progress(args, "simulate: results")
+    try:
+        sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track,
+                                       progress=bar)
+    finally:
+        bar.close()
     _out(args, f"{args.project}: simulated {args.duration:g} s ({sim.n_evaluations} dynamics "
           f"evaluations, closure residual ≤ {sim.closure_residual.max():.2g} m) into trajectory "
           f"'{args.name}' with its results")
@@ -372,10 +394,21 @@ def _cmd_analyze(args) -> int:
     from . import analysis_store
     if args.reach is None and args.payload_limits is None:
         raise MBMAPError("mbmap analyze: give --reach N and/or --payload-limits E1,E2,...")
+    stages = [s for s in (args.reach, args.payload_limits) if s is not None]
+    bar = _progress(args, "analyze", "analysis")
+    try:
+        return _analyses(args, analysis_store, bar, len(stages))
+    finally:
+        bar.close()
+
+
+def _analyses(args, analysis_store, bar, n_stages: int) -> int:
+    bar(0, n_stages)
     if args.reach is not None:
         if args.reach < 1:
             raise MBMAPError(f"--reach: needs at least 1 sample, got {args.reach}")
         ws = analysis_store.store_reach_map(args.project, args.reach)
+        bar(1, n_stages)
         valid = int(ws["valid"].sum())
         _out(args, f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
                    f"tool point {float(np.max(np.linalg.norm(ws['points'][ws['valid']], axis=1), initial=0)):.4g} m")
@@ -385,13 +418,13 @@ def _cmd_analyze(args) -> int:
         except ValueError:
             raise MBMAPError(f"--payload-limits: not numbers: {args.payload_limits!r}") from None
         cap = analysis_store.store_payload_capacity(args.project, limits, args.trajectory)
+        bar(n_stages, n_stages)
         _out(args, f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
                    f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
     return EXIT_OK
 
 
 def _cmd_sweep(args) -> int:
-    from .progress import SweepProgressLine
     from .sweep_run import define_sweep, remove_sweep, run_sweep
     from .sweep_spec import write_definition
     from .sweep_store import read_sweep, sweep_names
@@ -426,10 +459,10 @@ def _cmd_sweep(args) -> int:
         name = define_sweep(args.project, text, restart=args.restart, source=args.define).name
     elif args.restart:
         raise MBMAPError("mbmap sweep --restart: give the definition again with --define")
-    line = SweepProgressLine(name or "sweep", enabled=not args.quiet)
+    line = _progress(args, f"sweep {name or ''}".strip(), "candidate")
     try:
         s = run_sweep(args.project, name, scheduler=args.scheduler, workers=args.workers,
-                      serial=args.serial, progress=line)
+                      serial=args.serial, progress=line.sweep)
     except KeyboardInterrupt:
         line.close()
         print("mbmap sweep: interrupted; the candidates evaluated so far are kept (run again "
@@ -473,10 +506,6 @@ def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None):
-    print(f"mbmap: warning: {_one_line(message)}", file=sys.stderr)
-
-
 def main(argv=None) -> int:
     """Run the command line with `argv` (default sys.argv[1:]); returns the exit code."""
     try:
@@ -490,9 +519,8 @@ def main(argv=None) -> int:
     except SystemExit as exc:                  # --help, --version
         return exc.code if isinstance(exc.code, int) else EXIT_OK
     where = f"mbmap {args.command}"
-    with warnings.catch_warnings():
-        warnings.simplefilter("default")
-        warnings.showwarning = _show_warning
+    level = {0: logging.WARNING, 1: logging.INFO}.get(args.verbose, logging.DEBUG)
+    with command_output(level):
         try:
             return args.func(args)
         except MBMAPError as exc:

@@ -91,14 +91,19 @@ def evaluate_candidate(spec, label: str, task=None, *, effort_limits=None) -> di
     return row
 
 
-def compare(candidates, task=None, *, effort_limits=None) -> list[dict]:
-    """candidates: [(label, RobotSpec)]; task: a TrajectorySpec, a ToolTask or None (default)."""
+def compare(candidates, task=None, *, effort_limits=None, progress=None) -> list[dict]:
+    """candidates: [(label, RobotSpec)]; task: a TrajectorySpec, a ToolTask or None (default).
+    progress(done, total): called after each candidate."""
     if not candidates:
         raise MBMAPError("compare: give at least one candidate robot")
     if task is None:
         task = default_task(candidates[0][1])
-    return [evaluate_candidate(spec, label, task, effort_limits=effort_limits)
-            for label, spec in candidates]
+    rows = []
+    for label, spec in candidates:
+        rows.append(evaluate_candidate(spec, label, task, effort_limits=effort_limits))
+        if progress is not None:
+            progress(len(rows), len(candidates))
+    return rows
 
 
 def table(rows) -> str:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import os
 from contextlib import contextmanager
 
@@ -33,6 +34,8 @@ from .h5results import read_group, read_info, write_result
 from .project import Project, check_name
 from .trajectory_spec import KINDS, TrajectorySpec
 from .version import MBMAP_VERSION
+
+log = logging.getLogger(__name__)
 
 FORMAT = "mbmap-project"
 RESULTS_FORMAT = "mbmap-results"        # `mbmap export --h5`: results only
@@ -168,6 +171,7 @@ _READERS = {1: _read_v1}
 def load_project(path) -> Project:
     """The Project stored in `path` (robot, trajectory specs, result metadata)."""
     path = os.fspath(path)
+    log.debug("reading project %s", path)
     with open_file(path) as f:
         return _READERS[check_format(f, path)](f, path)
 
@@ -287,6 +291,8 @@ def save_project(project: Project, path, *, results: dict | None = None) -> None
                                        fingerprint=project.fingerprint(name))
     project.results = {**{n: project.results[n] for n in keep}, **infos}
     project.path = path
+    log.info("saved project %s (%d trajectories, %d results)", path, len(project.trajectories),
+             len(project.results))
 
 
 def export_results(project_path, out, names=None) -> list:

@@ -1,95 +1,60 @@
-"""A one-line text progress bar for terminals: `[#######.......]  48%  480000/1000000  3.1 s`.
+"""Progress of long command-line jobs, drawn by tqdm (a well-kept, dependency-free library
+that computes rate and ETA and sizes the bar to the terminal).
 
-`ProgressBar(stream)` is a progress(done, total) callback; it redraws at most every 0.1 s and
-writes nothing at all when disabled (not a terminal, or --quiet).
+`Progress(label, unit)` is a progress(done, total[, postfix]) callback:
+- on a terminal, a tqdm bar redrawn in place: `run: 48%|████▊     | 480000/1000000 [00:03<00:03, 1.5e+05 sample/s]`;
+- elsewhere (a log file, a CI job), one line at every tenth of the job and at least every
+  10 s, in the same format, so a log shows steady progress without carriage returns;
+- nothing when disabled (`--quiet`).
 """
 from __future__ import annotations
 
 import sys
 import time
 
+from tqdm import tqdm
 
-class ProgressBar:
-    def __init__(self, stream=None, *, enabled=None, width=30, label=""):
-        self.stream = stream if stream is not None else sys.stderr
-        if enabled is None:
-            isatty = getattr(self.stream, "isatty", None)
-            enabled = bool(isatty and isatty())
-        self.enabled = enabled
-        self.width = width
-        self.label = label
-        self.start = time.perf_counter()
-        self._last = 0.0
-        self._drawn = False
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled:
-            return
-        now = time.perf_counter()
-        if done < total and now - self._last < 0.1:
-            return
-        self._last = now
-        frac = done / total if total else 1.0
-        fill = int(round(frac * self.width))
-        bar = "#" * fill + "." * (self.width - fill)
-        self.stream.write(f"\r{self.label}[{bar}] {100 * frac:3.0f}%  {done}/{total}  "
-                          f"{now - self.start:.1f} s")
-        self.stream.flush()
-        self._drawn = True
-
-    def close(self) -> None:
-        """End the bar's line (if one was drawn)."""
-        if self._drawn:
-            self.stream.write("\n")
-            self.stream.flush()
-            self._drawn = False
+LOG_INTERVAL = 10.0          # [s] the longest silence in a log
 
 
-def _duration(seconds) -> str:
-    if seconds is None:
-        return "?"
-    seconds = int(round(seconds))
-    if seconds < 60:
-        return f"{seconds} s"
-    if seconds < 3600:
-        return f"{seconds // 60} min {seconds % 60:02d} s"
-    return f"{seconds // 3600} h {seconds % 3600 // 60:02d} min"
-
-
-class SweepProgressLine:
-    """A sweep progress callback: `sweep 'x': 1200/10000 candidates (6 failed)  35.2/s  ETA
-    4 min 10 s`. On a terminal the line is redrawn (at most every 0.2 s); elsewhere (a log) a
-    line is written at every tenth of the sweep. Nothing when disabled."""
-
-    def __init__(self, name: str, stream=None, *, enabled=True):
+class Progress:
+    def __init__(self, label: str, unit: str = "sample", stream=None, *, enabled: bool = True):
         self.stream = stream if stream is not None else sys.stderr
         isatty = getattr(self.stream, "isatty", None)
         self.tty = bool(isatty and isatty())
-        self.enabled, self.name = enabled, name
-        self._last, self._tenth, self._drawn = 0.0, -1, False
+        self.label, self.unit, self.enabled = label, unit, enabled
+        self.start = time.perf_counter()
+        self._bar = None
+        self._tenth, self._last = -1, self.start
 
-    def __call__(self, p) -> None:
+    def __call__(self, done: int, total: int, postfix: str = "") -> None:
         if not self.enabled:
             return
-        text = (f"sweep {self.name!r}: {p.done}/{p.total} candidates ({p.failed} failed)  "
-                f"{p.rate:.1f}/s  ETA {_duration(p.eta)}")
-        now = time.perf_counter()
         if self.tty:
-            if p.done < p.total and now - self._last < 0.2:
-                return
-            self.stream.write("\r" + text.ljust(78))
-            self._drawn = True
-        else:
-            tenth = 10 * p.done // max(p.total, 1)
-            if tenth == self._tenth:
-                return
-            self._tenth = tenth
-            self.stream.write(text + "\n")
-        self._last = now
+            if self._bar is None or self._bar.total != total:
+                self.close()
+                self._bar = tqdm(total=total, desc=self.label, unit=self.unit, file=self.stream,
+                                 unit_scale=total >= 10_000, dynamic_ncols=True, leave=True)
+            if postfix:
+                self._bar.set_postfix_str(postfix, refresh=False)
+            self._bar.update(done - self._bar.n)
+            return
+        now = time.perf_counter()
+        tenth = 10 * done // max(total, 1)
+        if tenth == self._tenth and now - self._last < LOG_INTERVAL:
+            return
+        self._tenth, self._last = tenth, now
+        line = tqdm.format_meter(done, total, now - self.start, prefix=self.label, unit=self.unit,
+                                 unit_scale=total >= 10_000, ncols=0, postfix=postfix or None)
+        self.stream.write(line + "\n")
         self.stream.flush()
 
+    def sweep(self, p) -> None:
+        """The callback of a design sweep (a SweepProgress)."""
+        self(p.done, p.total, f"{p.failed} failed")
+
     def close(self) -> None:
-        if self._drawn:
-            self.stream.write("\n")
-            self.stream.flush()
-            self._drawn = False
+        """Finish the bar (its last state stays on the terminal)."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None

@@ -29,7 +29,8 @@ UNITS = "SI"
 MIGRATIONS: dict = {}
 
 _TOP = {"format", "version", "units", "name", "modules", "connections", "base", "tool",
-        "base_motion", "gravity", "payload", "actuators"}
+        "base_motion", "gravity", "payload", "actuators",
+        "$schema"}                  # where editors find the JSON Schema (docs/robot.schema.json)
 _PLACEMENT = ("position", "euler")
 _MOTION = ("omega", "omega_dot", "accel", "velocity")
 _PAYLOAD = ("mass", "com", "inertia", "force", "moment")

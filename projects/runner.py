@@ -11,6 +11,7 @@ A failed or cancelled run leaves the file exactly as it was.
 """
 from __future__ import annotations
 
+import logging
 import os
 import time
 
@@ -20,6 +21,9 @@ from mbmap.engine.evaluate import iter_evaluate
 
 from .h5file import load_project, rewrite
 from .h5results import ResultWriter
+
+
+log = logging.getLogger(__name__)
 
 
 class _Cancelled(Exception):
@@ -66,6 +70,7 @@ def run_project(project_path, names=None, progress=None, cancel=None, *, jacobia
         with rewrite(project, path, keep=keep, source=path) as f:
             for n in names:
                 traj = trajs.pop(n)           # drop each trajectory once written
+                log.info("%s: computing trajectory %r (%d samples)", path, n, traj.n_samples)
                 t0 = time.perf_counter()
                 w = ResultWriter.for_model(f["results"], n, model, traj.n_samples,
                                            fingerprint=project.fingerprint(n), jacobian=jacobian)
@@ -83,8 +88,10 @@ def run_project(project_path, names=None, progress=None, cancel=None, *, jacobia
                 except MBMAPError as exc:
                     raise type(exc)(f"{path}: trajectory {n!r}: {exc}") from None
                 infos[n] = w.finish(time.perf_counter() - t0)
+                log.info("%s: trajectory %r done in %.2f s", path, n, infos[n].seconds)
                 del traj
     except _Cancelled:
+        log.info("%s: run cancelled; the file is unchanged", path)
         return None
     return infos
 

@@ -23,6 +23,8 @@ from .sweep_eval import evaluate_batch, full_results
 from .sweep_journal import Journal, journal_path
 from .sweep_spec import FIGURES, SweepDefinition, SweepError, parse
 from .sweep_targets import SweepConflict
+
+log = logging.getLogger(__name__)
 from .sweep_store import GROUP, delete, read_records, store
 
 CHECKPOINT_SECONDS = 60.0
@@ -200,6 +202,8 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
             client = own
         results = _dask(client, defn, batches)
         where = f"dask ({len(client.nthreads())} workers)"
+    log.info("%s: sweep %r: %d of %d candidates to evaluate (%d resumed), %s", path, name,
+             len(todo), defn.n_candidates, n_resumed, where)
     t0 = time.perf_counter()
     next_store = t0 + checkpoint_seconds
     n_run, errors, cancelled = 0, [], False
@@ -249,6 +253,9 @@ def run_sweep(project_path, name: str | None = None, *, client=None, scheduler=N
             if cluster is not None:
                 cluster.close()
     statuses = [r["status"] for r in records.values()]
+    log.info("%s: sweep %r: %d/%d candidates evaluated (%d this run, %d failed)%s", path, name,
+             len(records), defn.n_candidates, n_run, statuses.count("failed"),
+             "; cancelled" if cancelled else "")
     return SweepSummary(name, defn.n_candidates, len(records), n_run, n_resumed,
                         statuses.count("failed"), statuses.count("over_limit"), elapsed(),
                         complete and not cancelled, where,

@@ -7,7 +7,7 @@ import h5py
 import numpy as np
 
 from mbmap.projects import h5file, robot_json
-from mbmap.projects.progress import ProgressBar
+from mbmap.projects.progress import Progress
 
 
 def test_new_run_info_export_import(cli, tmp_path):
@@ -21,8 +21,11 @@ def test_new_run_info_export_import(cli, tmp_path):
     code, out, err = cli("info", p)
     assert code == 0 and "none (compute them with: mbmap run" in out and "2_seven_bar/A [-80.0°, 80.0°]" in out
 
-    code, out, err = cli("run", p)          # not a terminal: no progress bar
-    assert (code, err) == (0, "") and "'default': 1001 samples" in out
+    code, out, err = cli("run", p)          # not a terminal: progress as log lines
+    assert code == 0 and "'default': 1001 samples" in out
+    assert err.splitlines()[-1].startswith("run: 100% 1001/1001") and "\r" not in err
+    code, out, err = cli("run", p, "--quiet")
+    assert (code, out, err) == (0, "", "")
     code, out, _ = cli("info", p)
     assert "default: 1001 samples, 27 arrays, current" in out
 
@@ -62,7 +65,8 @@ def test_stale_shown_by_info(cli, t3_file):
 
 def test_new_with_example_and_run_flag(cli, tmp_path):
     code, out, err = cli("new", tmp_path / "s.h5", "--example", "scara", "--run")
-    assert code == 0 and err == "" and "computed 'default'" in out
+    assert code == 0 and "computed 'default'" in out
+    assert err.startswith("new --run: ") and "100%" in err and "Traceback" not in err
     assert h5file.load_project(tmp_path / "s.h5").status("default") == "current"
 
 
@@ -88,27 +92,57 @@ def test_gui_calls_run_gui(cli, monkeypatch, t3_file, tmp_path):
     assert code == 0 and calls == [(str(t3_file), str(tmp_path / "s.png"), "sweeps")]
 
 
-def test_progress_bar_on_a_terminal_only():
-    class Tty:
-        def __init__(self, tty):
-            self.text, self.tty = "", tty
+class _Stream:
+    def __init__(self, tty):
+        self.text, self.tty = "", tty
 
-        def isatty(self):
-            return self.tty
+    def isatty(self):
+        return self.tty
 
-        def write(self, s):
-            self.text += s
+    def write(self, s):
+        self.text += s
 
-        def flush(self):
-            pass
-    on, off = Tty(True), Tty(False)
-    for stream in (on, off):
-        bar = ProgressBar(stream)
-        for done in (10, 500, 1000):
-            bar(done, 1000)
-        bar.close()
-    assert off.text == "" and on.text.endswith("\n") and "100%  1000/1000" in on.text
-    assert "[" + "#" * 30 + "]" in on.text
+    def flush(self):
+        pass
+
+
+def test_progress_on_a_terminal_shows_rate_and_eta():
+    on = _Stream(True)
+    bar = Progress("run", stream=on)
+    for done in (10, 500, 1000):
+        bar(done, 1000)
+    bar.close()
+    assert "100%" in on.text and "1000/1000" in on.text and "sample/s" in on.text
+    assert "\r" in on.text and on.text.endswith("\n")
+    half = _Stream(True)
+    bar = Progress("run", stream=half)
+    bar(500, 1000)
+    bar.close()
+    assert "500/1000" in half.text and "<00:" in half.text.split("\r")[-1]   # the ETA
+
+
+def test_progress_in_a_log_every_tenth_and_every_10_s(monkeypatch):
+    """Piped: a line at each tenth (11 for 1000 small steps), and one after 10 s of silence."""
+    import mbmap.projects.progress as progress
+    clock = [0.0]
+    monkeypatch.setattr(progress.time, "perf_counter", lambda: clock[0])
+    log = _Stream(False)
+    bar = Progress("sweep", "candidate", stream=log)
+    for done in range(0, 1001):
+        bar(done, 1000)
+    assert len(log.text.splitlines()) == 11 and "\r" not in log.text
+    assert log.text.splitlines()[5].startswith("sweep:  50%")
+    slow = _Stream(False)
+    bar = Progress("run", stream=slow)
+    for k in range(5):
+        clock[0] += 5.0                                        # 25 s inside one tenth
+        bar(k, 1000)
+    assert len(slow.text.splitlines()) == 3                    # t = 5 (first), 15, 25 s
+    quiet = _Stream(False)
+    bar = Progress("run", stream=quiet, enabled=False)
+    bar(500, 1000)
+    bar.close()
+    assert quiet.text == ""
 
 
 def test_subprocess_end_to_end(tmp_path):

@@ -81,3 +81,17 @@ def test_usage_and_data_errors_have_distinct_codes(cli, tmp_path, monkeypatch, a
     monkeypatch.chdir(tmp_path)
     got, _, err = cli(*argv)
     assert got == code and err.count("\n") == 1, err
+
+
+def test_verbose_logs_runs_and_files_and_warnings_come_once(cli, tmp_path):
+    path = tmp_path / "puma.h5"
+    code, out, err = cli("new", path, "--example", "puma560", "--run", "-v")
+    assert code == 0, err
+    lines = err.splitlines()
+    assert f"mbmap: info: {path}: computing trajectory 'default' (1001 samples)" in lines
+    assert any(line.startswith(f"mbmap: info: saved project {path}") for line in lines)
+    rotor = [line for line in lines if "body 'rotor'" in line]
+    assert len(rotor) == 2 and rotor[0].startswith("mbmap: warning: body 'rotor'")
+    assert rotor[1].startswith("mbmap: warning: (repeated ")          # the repeats, counted
+    code, out, err = cli("run", path, "-q")
+    assert code == 0 and "info" not in err and out == ""
