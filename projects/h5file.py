@@ -28,7 +28,7 @@ import numpy as np
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.engine.evaluate import Result
 
-from . import robot_json
+from . import h5scales, robot_json
 from .atomic import atomic_path, describe_os_error
 from .h5results import read_group, read_info, write_result
 from .project import Project, check_name
@@ -250,6 +250,7 @@ def rewrite(project: Project, path, *, keep=(), source=None):
                         if name not in res:
                             raise ProjectFileError(f"{src}: no result named {name!r} to keep")
                         s.copy(res[name], f["results"], name)
+                        h5scales.reattach(f["results"][name])
                     for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
                         if group in s:
                             s.copy(s[group], f, group)
@@ -315,4 +316,5 @@ def export_results(project_path, out, names=None) -> list:
             g = f.create_group("results", track_order=True)
             for n in names:
                 s.copy(s["results"][n], g, n)
+                h5scales.reattach(g[n])
     return names

@@ -20,7 +20,7 @@ from mbmap.engine.model import PRISMATIC, Model
 
 from mbmap.engine.sizing import SizingAccumulator
 
-from . import h5sizing
+from . import h5scales, h5sizing
 from .project import ResultInfo
 from .version import MBMAP_VERSION
 
@@ -166,6 +166,7 @@ class ResultWriter:
 
     def finish(self, seconds: float = 0.0) -> ResultInfo:
         h5sizing.write(self.group, self.sizing)
+        h5scales.attach(self.group, self.datasets)
         self.group.attrs["seconds"] = float(seconds)
         self.group.attrs["complete"] = 1
         return ResultInfo(self.group.name.rsplit("/", 1)[-1], self.group.attrs["fingerprint"],
