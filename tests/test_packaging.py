@@ -1,12 +1,16 @@
 """The package as a user installs it: a wheel built from the source tree holds one top-level
 package `mbmap` with every subpackage, the examples as package data, py.typed and the licence;
-installed (non-editable) into a throwaway environment it runs from another directory:
+installed (non-editable, no dependencies: those of this environment are visible to it, as
+with --system-site-packages; a .pth file adds the running virtualenv's, since .pth-added
+folders are not scanned for the editable install's finder) into a throwaway environment it
+runs from another directory:
 `python -m mbmap --version`, `mbmap run` on a copy of a bundled example, and `mbmap gui
 --screenshot` on the bundled T3-776 example (no project argument)."""
 import os
 import shutil
 import subprocess
 import sys
+import sysconfig
 import venv
 import zipfile
 from pathlib import Path
@@ -18,6 +22,10 @@ SUBPACKAGES = ["mbmap", "mbmap/engine", "mbmap/module_library", "mbmap/projects"
                "mbmap/app/widgets", "mbmap/examples"]
 SKIP = shutil.ignore_patterns(".git", "build", "dist", "*.egg-info", "__pycache__", "tests",
                               "benchmarks", ".pytest_cache", "out")
+
+
+def run_in(*argv, **kw):
+    return _run(argv, **kw)
 
 
 def _run(argv, **kw):
@@ -61,6 +69,10 @@ def test_installed_wheel_runs_from_another_directory(wheel, tmp_path):
     env_dir = tmp_path / "env"
     venv.EnvBuilder(system_site_packages=True, with_pip=False).create(env_dir)
     python = env_dir / "bin" / "python"
+    if sys.prefix != sys.base_prefix:         # the dependencies of the environment running this
+        site = run_in(python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])")
+        outer = {sysconfig.get_paths()[k] for k in ("purelib", "platlib")}
+        Path(site.stdout.strip(), "outer-dependencies.pth").write_text("\n".join(sorted(outer)) + "\n")
     _run([sys.executable, "-m", "pip", "--python", python, "install", "-q", "--no-deps", wheel])
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
