@@ -90,6 +90,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--result", "-r", metavar="NAME",
                    help="which result (default: 'default' or the only one)")
     s.add_argument("--fields", metavar="A,B,...", help="CSV: only these arrays (time is always first)")
+    s.add_argument("--ros", action="store_true", help="URDF: the ROS flavour (base_link, tool0, "
+                   "materials, names with single underscores)")
     s.set_defaults(func=_cmd_export)
 
     s = sub.add_parser("import-csv", help="add a trajectory from a CSV of sampled joint positions")
@@ -275,6 +277,8 @@ def _cmd_export(args) -> int:
     out = args.csv or args.h5 or args.robot_json or args.urdf or args.mjcf
     if _same_file(out, args.project):
         raise ProjectFileError(f"{out}: is the project file itself; choose another output file")
+    if args.ros and not args.urdf:
+        raise _ArgError("mbmap export: --ros applies to --urdf only (see 'mbmap export --help')")
     project = h5file.load_project(args.project)
     args.stdout_taken = writes_to_stdout(out)
     suffix = next(ext for given, ext in ((args.csv, ".csv"), (args.h5, ".h5"), (args.robot_json, ".json"),
@@ -295,7 +299,7 @@ def _export_to(args, project, path, out) -> None:
         _out(args, f"{out}: robot '{project.robot.name}' as MJCF")
     elif args.urdf:
         from .urdf import export_urdf
-        written = export_urdf(project.robot.build(), path, project.robot.name)
+        written = export_urdf(project.robot.build(), path, project.robot.name, ros=args.ros)
         shown = [out] if path != out else written
         _out(args, f"{', '.join(shown)}: robot '{project.robot.name}' as URDF")
     elif args.h5:
@@ -523,6 +527,9 @@ def main(argv=None) -> int:
     with command_output(level):
         try:
             return args.func(args)
+        except _ArgError as exc:               # options that do not go together
+            print(_one_line(exc), file=sys.stderr)
+            return EXIT_USAGE
         except MBMAPError as exc:
             print(f"{where}: error: {_one_line(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT

@@ -7,16 +7,23 @@ how (planar: in the module's plane; axis: their z axes aligned).
 
 Joint coordinates equal MBMAP's: a revolute joint's offset is folded into its origin. Names:
 MBMAP body names with '/' -> '__'; the base link is `base`, the world placement is `world` ->
-`base` (fixed)."""
+`base` (fixed).
+
+The ROS flavour (`ros=True`) follows ROS-Industrial conventions (REP 199): the root link is
+`base_link`, the tool frame `tool0`, names use single underscores only (every run of other
+characters becomes one '_'), and visuals carry named materials (moving bodies orange, housings
+grey). Joint position limits come from the joint data as in the plain flavour."""
 from __future__ import annotations
 
 import json
 import math
 import os
+import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from mbmap.engine.errors import ProjectFileError
 from mbmap.engine.model import FIXED, PRISMATIC, REVOLUTE, Model
 from mbmap.engine.kinematics import zero_placement
 
@@ -30,6 +37,14 @@ JOINT_EFFORT, JOINT_VELOCITY = 1e6, 1e3     # URDF requires them; MBMAP does not
 def link_name(text: str) -> str:
     """The URDF link name of an MBMAP body or frame name."""
     return text.replace("/", "__").replace(" ", "_")
+
+
+def ros_name(text: str) -> str:
+    """The ROS-flavour name: letters, digits and single underscores."""
+    return re.sub(r"[^A-Za-z0-9]+", "_", text).strip("_") or "robot"
+
+
+MATERIALS = {"mbmap_moving": "0.93 0.55 0.13 1", "mbmap_fixed": "0.55 0.57 0.6 1"}
 
 
 def rpy(R) -> tuple:
@@ -61,7 +76,7 @@ def _inertial(link, inertial):
                   iyy=f"{I[1, 1]:.17g}", iyz=f"{I[1, 2]:.17g}", izz=f"{I[2, 2]:.17g}")
 
 
-def _visuals(link, points, radius):
+def _visuals(link, points, radius, material=None):
     for a, b in zip(points[:-1], points[1:]):
         d = b - a
         length = float(np.linalg.norm(d))
@@ -75,6 +90,8 @@ def _visuals(link, points, radius):
         _origin(vis, 0.5 * (a + b), R)
         geo = ET.SubElement(vis, "geometry")
         ET.SubElement(geo, "cylinder", radius=f"{radius:.6g}", length=f"{length:.6g}")
+        if material is not None:
+            ET.SubElement(vis, "material", name=material)
 
 
 def _fixed(robot, name, parent, position, rotation):
@@ -85,16 +102,25 @@ def _fixed(robot, name, parent, position, rotation):
     ET.SubElement(j, "child", link=name)
 
 
-def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
-    """(URDF text, loops description) of an assembled model."""
-    robot = ET.Element("robot", name=link_name(name))
+def to_urdf(model: Model, name: str = "robot", *, ros: bool = False) -> tuple[str, dict]:
+    """(URDF text, loops description) of an assembled model; `ros`: the ROS flavour."""
+    named = ros_name if ros else link_name
+    base, tool = ("base_link", "tool0") if ros else ("base", "tool")
+    robot = ET.Element("robot", name=named(name))
+    if ros:
+        for material, rgba in MATERIALS.items():
+            ET.SubElement(ET.SubElement(robot, "material", name=material), "color", rgba=rgba)
     ET.SubElement(robot, "link", name="world")
-    ET.SubElement(robot, "link", name="base")
+    ET.SubElement(robot, "link", name=base)
     j = ET.SubElement(robot, "joint", name="base_placement", type="fixed")
     _origin(j, model.base_position, model.base_rotation)
     ET.SubElement(j, "parent", link="world")
-    ET.SubElement(j, "child", link="base")
-    links = [link_name(b) for b in model.body_names]
+    ET.SubElement(j, "child", link=base)
+    links = [named(b) for b in model.body_names]
+    clash = next((n for n in links if links.count(n) > 1), None)
+    if clash is not None:
+        raise ProjectFileError(f"URDF export: two bodies would both be named {clash!r}; rename a "
+                               "module so that its body names differ in letters or digits")
     for b, lname in enumerate(links):
         link = ET.SubElement(robot, "link", name=lname)
         inertial = exported_inertial(model, b)
@@ -102,12 +128,13 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
         if inertial.note:
             link.append(ET.Comment(f" {inertial.note} "))
         if len(model.sketch[b]) > 1:
-            _visuals(link, model.sketch[b], float(model.radius[b]))
+            material = None if not ros else "mbmap_fixed" if model.kind[b] == FIXED else "mbmap_moving"
+            _visuals(link, model.sketch[b], float(model.radius[b]), material)
         kind = model.kind[b]
         jt = {FIXED: "fixed", REVOLUTE: "revolute", PRISMATIC: "prismatic"}[kind]
         joint = ET.SubElement(robot, "joint", name=f"{lname}_joint", type=jt)
         _origin(joint, *zero_placement(model, b))
-        ET.SubElement(joint, "parent", link="base" if model.parent[b] < 0 else links[model.parent[b]])
+        ET.SubElement(joint, "parent", link=base if model.parent[b] < 0 else links[model.parent[b]])
         ET.SubElement(joint, "child", link=lname)
         if kind != FIXED:
             ET.SubElement(joint, "axis", xyz=_fmt([0, 0, 1] if kind == REVOLUTE else model.axis[b]))
@@ -119,13 +146,13 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
             else:
                 attrs.update(lower=f"{lo:.17g}", upper=f"{hi:.17g}")
             ET.SubElement(joint, "limit", **attrs)
-    _fixed(robot, "tool", links[model.tool_body], model.tool_position, model.tool_rotation)
+    _fixed(robot, tool, links[model.tool_body], model.tool_position, model.tool_rotation)
     loops = {"format": "mbmap-urdf-loops", "version": 1, "cuts": []}
     for info in model.modules:
         for cut in info.structure.cuts:
             frames = []
             for side, body, point in (("a", cut.body_a, cut.point_a), ("b", cut.body_b, cut.point_b)):
-                frame = link_name(f"{info.name}/cut_{cut.name}_{side}")
+                frame = named(f"{info.name}/cut_{cut.name}_{side}")
                 g = info.bodies[body]
                 if cut.kind == "planar":
                     _fixed(robot, frame, links[g], point, np.eye(3))
@@ -137,7 +164,7 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
                 frames.append(frame)
             plane = None
             if cut.kind == "planar":
-                base_link = "base" if info.input_body < 0 else links[info.input_body]
+                base_link = base if info.input_body < 0 else links[info.input_body]
                 plane = {"frame_link": base_link, "position": info.input_position.tolist(),
                          "rotation": info.input_rotation.tolist(),
                          "normal_in_frame": info.input_rotation[:, 1].tolist()}
@@ -157,10 +184,12 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
     return ET.tostring(robot, encoding="unicode", xml_declaration=True) + "\n", loops
 
 
-def export_urdf(model: Model, path, name: str = "robot", *, check: bool = True) -> list[str]:
+def export_urdf(model: Model, path, name: str = "robot", *, check: bool = True,
+                ros: bool = False) -> list[str]:
     """Write the URDF (and, for closed chains, `<path>.loops.json`) atomically; returns paths.
-    With `check`, MuJoCo and Pinocchio (those installed) must load it first."""
-    text, loops = to_urdf(model, name)
+    With `check`, MuJoCo and Pinocchio (those installed) must load it first; `ros`: the ROS
+    flavour."""
+    text, loops = to_urdf(model, name, ros=ros)
     written = [os.fspath(path)]
     with atomic_path(path, "URDF") as tmp:
         with open(tmp, "w", encoding="utf-8") as f:

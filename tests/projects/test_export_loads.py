@@ -134,3 +134,38 @@ def test_an_export_mujoco_refuses_is_not_written(tmp_path, monkeypatch):
         mjcf.export_mjcf(RobotSpec.from_sequence("2").build(), out)
     assert out.read_text() == "previous"
     assert [p.name for p in tmp_path.iterdir()] == ["robot.xml"]
+
+
+@pytest.mark.parametrize("name", ["example t3_776", "example puma560"])
+def test_ros_flavour(tmp_path, name, cli):
+    """--ros: base_link and tool0, named materials, no double underscores; it loads in
+    Pinocchio and MuJoCo with the same inverse dynamics as the plain flavour."""
+    import xml.etree.ElementTree as ET
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicsWarning)
+        model = ROBOTS[name]().build()
+        plain, ros = tmp_path / "plain.urdf", tmp_path / "ros.urdf"
+        export_urdf(model, plain, "robot")
+        export_urdf(model, ros, "robot", ros=True)
+    root = ET.parse(ros).getroot()
+    links = {e.get("name") for e in root.iter("link")}
+    joints = [e.get("name") for e in root.iter("joint")]
+    assert {"base_link", "tool0"} <= links and "base" not in links
+    assert all("__" not in n for n in links | set(joints))
+    assert {m.get("name") for m in root.findall("material")} == {"mbmap_moving", "mbmap_fixed"}
+    assert all(v.find("material") is not None for v in root.iter("visual"))
+    assert next(j for j in root.iter("joint") if j.find("child").get("link") == "tool0") \
+        .find("parent").get("link").endswith("_wrist_flange")
+    mm = mujoco.MjModel.from_xml_path(str(ros))
+    a, b = pin.buildModelFromUrdf(str(plain)), pin.buildModelFromUrdf(str(ros))
+    assert a.nv == b.nv == mm.nv == model.n_tree
+    q = np.random.default_rng(1).uniform(-0.5, 0.5, a.nq)
+    v = np.random.default_rng(2).uniform(-0.5, 0.5, a.nv)
+    tau_a = pin.rnea(a, a.createData(), q, v, v)
+    tau_b = pin.rnea(b, b.createData(), q, v, v)
+    assert np.allclose(tau_a, tau_b, rtol=0, atol=1e-12 * max(1.0, np.abs(tau_a).max()))
+
+
+def test_ros_only_with_urdf(cli, t3_file):
+    code, _, err = cli("export", t3_file, "--mjcf", "x.xml", "--ros")
+    assert code == 64 and "--ros applies to --urdf only" in err
