@@ -77,19 +77,29 @@ def attach(group: h5py.Group, fields) -> None:
         group[field].dims[axis].attach_scale(group[name])
 
 
-def reattach(group: h5py.Group) -> None:
-    """Rebuild the scales of a result group copied from another file (HDF5 copies dimension
-    scale references as pointers into the source file, which readers then cannot follow)."""
-    if "fields" not in group.attrs:
-        return
-    for name in list(group):
-        d = group[name]
-        if not isinstance(d, h5py.Dataset):
-            continue
-        if d.attrs.get("mbmap_axis", 0) == 1:
-            del group[name]
-            continue
-        for key in ("DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"):
-            if key in d.attrs:
-                del d.attrs[key]
-    attach(group, _texts(group.attrs["fields"]))
+_SCALE_ATTRS = ("DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME")
+
+
+def copy_result(source: h5py.Group, parent: h5py.Group, name: str) -> None:
+    """Copy result group `source` (of another file) into `parent` as `name`, scales rebuilt.
+
+    The objects are copied without their attributes, which are then copied one by one less
+    the dimension-scale references: HDF5 would copy those as pointers into the source file
+    (readers cannot follow them), and some HDF5 releases (the one in h5py 3.11) crash copying
+    them at all."""
+    parent.copy(source, parent, name, without_attrs=True)
+    target = parent[name]
+
+    def carry(path, obj=None):
+        src = source if obj is None else obj
+        dst = target if obj is None else target[path]
+        for key, value in src.attrs.items():
+            if key not in _SCALE_ATTRS:
+                dst.attrs[key] = value
+    carry("")
+    source.visititems(carry)
+    for key in list(target):
+        d = target[key]
+        if isinstance(d, h5py.Dataset) and d.attrs.get("mbmap_axis", 0) == 1:
+            del target[key]
+    attach(target, _texts(target.attrs["fields"]))
