@@ -249,10 +249,10 @@ def rewrite(project: Project, path, *, keep=(), source=None):
                     for name in keep:
                         if name not in res:
                             raise ProjectFileError(f"{src}: no result named {name!r} to keep")
-                        h5scales.copy_result(res[name], f["results"], name)
+                        h5scales.copy_group(res[name], f["results"], name)
                     for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
                         if group in s:
-                            s.copy(s[group], f, group)
+                            h5scales.copy_group(s[group], f, group)
                 finally:
                     s.close()
             yield f
@@ -314,5 +314,5 @@ def export_results(project_path, out, names=None) -> list:
             write_robot(f, project.robot)
             g = f.create_group("results", track_order=True)
             for n in names:
-                h5scales.copy_result(s["results"][n], g, n)
+                h5scales.copy_group(s["results"][n], g, n)
     return names

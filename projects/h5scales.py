@@ -80,8 +80,9 @@ def attach(group: h5py.Group, fields) -> None:
 _SCALE_ATTRS = ("DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME")
 
 
-def copy_result(source: h5py.Group, parent: h5py.Group, name: str) -> None:
-    """Copy result group `source` (of another file) into `parent` as `name`, scales rebuilt.
+def copy_group(source: h5py.Group, parent: h5py.Group, name: str) -> None:
+    """Copy group `source` (of another file) into `parent` as `name`, with the scales of every
+    result group inside it rebuilt.
 
     The objects are copied without their attributes, which are then copied one by one less
     the dimension-scale references: HDF5 would copy those as pointers into the source file
@@ -89,17 +90,19 @@ def copy_result(source: h5py.Group, parent: h5py.Group, name: str) -> None:
     them at all."""
     parent.copy(source, parent, name, without_attrs=True)
     target = parent[name]
-
-    def carry(path, obj=None):
-        src = source if obj is None else obj
-        dst = target if obj is None else target[path]
-        for key, value in src.attrs.items():
+    members = [("", source)]
+    source.visititems(lambda path, obj: members.append((path, obj)))
+    axes, results = [], []
+    for path, obj in members:
+        dst = target[path] if path else target
+        for key, value in obj.attrs.items():
             if key not in _SCALE_ATTRS:
                 dst.attrs[key] = value
-    carry("")
-    source.visititems(carry)
-    for key in list(target):
-        d = target[key]
-        if isinstance(d, h5py.Dataset) and d.attrs.get("mbmap_axis", 0) == 1:
-            del target[key]
-    attach(target, _texts(target.attrs["fields"]))
+        if isinstance(obj, h5py.Dataset) and obj.attrs.get("mbmap_axis", 0) == 1:
+            axes.append(path)
+        elif isinstance(obj, h5py.Group) and "fields" in obj.attrs and TIME in obj:
+            results.append(dst)
+    for path in axes:
+        del target[path]
+    for group in results:
+        attach(group, _texts(group.attrs["fields"]))
