@@ -1,10 +1,13 @@
 """The `mbmap` command line: new, run, info, export, import-csv, compare, simulate, analyze,
-size, sweep, gui.
+size, sweep, gui, modules, schema.
 
-Exit codes: 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable file, bad
-arguments), with one line on stderr naming what is wrong and where; 1 internal failure (a bug:
-the traceback is printed); 3 the desktop app is not available; 130 interrupted. A failed
-command leaves every existing file as it was.
+Exit codes (docs/cli.md): 0 ok; 2 bad input (any MBMAPError, an unreadable or unwritable
+file, a value out of range), with one line on stderr naming what is wrong and where; 64 a usage
+error (an unknown option, a missing argument: the command line itself is malformed); 1
+internal failure (a bug: the traceback is printed); 3 the desktop app is not available; 130
+interrupted; 141 standard output closed (a pipe reader such as `head` stopped), silently. A
+failed command leaves every existing file as it was. Every command takes -q/--quiet; an
+output file given as `-` is written to standard output.
 """
 from __future__ import annotations
 
@@ -13,16 +16,20 @@ import dataclasses
 import importlib
 import os
 import sys
+import logging
 import traceback
-import warnings
 
 import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
-from . import cli_size
+from . import cli_catalog, cli_size
+from .cli_logging import command_output
+from .cli_output import output_path, silence_closed_pipe, writes_to_stdout
+from .version import MBMAP_VERSION
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+EXIT_USAGE = 64                    # sysexits.h EX_USAGE: the command line is malformed
 
 
 class _ArgError(Exception):
@@ -37,6 +44,9 @@ class _Parser(argparse.ArgumentParser):
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="mbmap", description="MBMAP, the Module Based Manipulator Analysis Package: "
                 "project files, headless runs and exports.")
+    p.add_argument("--version", action="version", version=f"mbmap {MBMAP_VERSION}")
+    p.add_argument("--verbose", "-v", action="count", default=0,
+                   help="log what runs, files and sweeps do (-vv: in detail)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     s = sub.add_parser("new", help="create a project file with a default trajectory")
@@ -80,6 +90,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--result", "-r", metavar="NAME",
                    help="which result (default: 'default' or the only one)")
     s.add_argument("--fields", metavar="A,B,...", help="CSV: only these arrays (time is always first)")
+    s.add_argument("--ros", action="store_true", help="URDF: the ROS flavour (base_link, tool0, "
+                   "materials, names with single underscores)")
     s.set_defaults(func=_cmd_export)
 
     s = sub.add_parser("import-csv", help="add a trajectory from a CSV of sampled joint positions")
@@ -151,12 +163,25 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--screenshot", metavar="OUT.png", help="render the window to OUT.png and exit")
     s.add_argument("--dock", metavar="NAME", help="bring this panel to the front, e.g. sweeps")
     s.set_defaults(func=_cmd_gui)
+    cli_catalog.add_commands(sub)
+    for command in sub.choices.values():
+        if not any("--quiet" in a.option_strings for a in command._actions):
+            command.add_argument("--quiet", "-q", action="store_true",
+                                 help="print nothing but errors (and requested output)")
+        command.add_argument("--verbose", "-v", action="count", default=argparse.SUPPRESS,
+                             help="log what runs, files and sweeps do (-vv: in detail)")
     return p
 
 
+def _progress(args, label: str, unit: str = "sample"):
+    from .progress import Progress
+    return Progress(label, unit, enabled=not getattr(args, "quiet", False))
+
+
 def _out(args, text: str) -> None:
+    """A progress or success message: on stdout, or on stderr when stdout carries a file."""
     if not getattr(args, "quiet", False):
-        print(text)
+        print(text, file=sys.stderr if getattr(args, "stdout_taken", False) else sys.stdout)
 
 
 # ---------------------------------------------------------------- commands
@@ -202,15 +227,18 @@ def _cmd_new(args) -> int:
     _out(args, f"{args.out}: new project, robot '{robot.name}' ({len(robot.modules)} modules), "
                f"trajectory 'default' ({spec.kind}, {spec.params['duration']:g} s at {spec.rate:g} Hz)")
     if args.run:
-        infos = run_project(args.out, ["default"])
+        bar = _progress(args, "new --run")
+        try:
+            infos = run_project(args.out, ["default"], progress=bar)
+        finally:
+            bar.close()
         _out(args, f"{args.out}: computed 'default' ({infos['default'].n_samples} samples)")
     return EXIT_OK
 
 
 def _cmd_run(args) -> int:
-    from .progress import ProgressBar
     from .runner import run_project
-    bar = ProgressBar(sys.stderr, enabled=False if args.quiet else None)
+    bar = _progress(args, "run")
     try:
         infos = run_project(args.project, args.trajectory, progress=bar, jacobian=args.jacobian)
     finally:
@@ -223,7 +251,7 @@ def _cmd_run(args) -> int:
 def _cmd_info(args) -> int:
     from .info import describe
     text, problem = describe(args.project)
-    print(text)
+    _out(args, text)
     if problem:
         raise problem
     return EXIT_OK
@@ -251,32 +279,44 @@ def _same_file(a, b) -> bool:
 
 
 def _cmd_export(args) -> int:
-    from . import csv_io, h5file, robot_json
+    from . import h5file
     out = args.csv or args.h5 or args.robot_json or args.urdf or args.mjcf
     if _same_file(out, args.project):
         raise ProjectFileError(f"{out}: is the project file itself; choose another output file")
+    if args.ros and not args.urdf:
+        raise _ArgError("mbmap export: --ros applies to --urdf only (see 'mbmap export --help')")
     project = h5file.load_project(args.project)
+    args.stdout_taken = writes_to_stdout(out)
+    suffix = next(ext for given, ext in ((args.csv, ".csv"), (args.h5, ".h5"), (args.robot_json, ".json"),
+                                         (args.urdf, ".urdf"), (args.mjcf, ".xml")) if given)
+    with output_path(out, suffix) as path:
+        _export_to(args, project, path, out)
+    return EXIT_OK
+
+
+def _export_to(args, project, path, out) -> None:
+    from . import csv_io, h5file, robot_json
     if args.robot_json:
-        robot_json.save(project.robot, out)
+        robot_json.save(project.robot, path)
         _out(args, f"{out}: robot description '{project.robot.name}'")
     elif args.mjcf:
         from .mjcf import export_mjcf
-        export_mjcf(project.robot.build(), out, project.robot.name)
+        export_mjcf(project.robot.build(), path, project.robot.name)
         _out(args, f"{out}: robot '{project.robot.name}' as MJCF")
     elif args.urdf:
         from .urdf import export_urdf
-        written = export_urdf(project.robot.build(), out, project.robot.name)
-        _out(args, f"{', '.join(written)}: robot '{project.robot.name}' as URDF")
+        written = export_urdf(project.robot.build(), path, project.robot.name, ros=args.ros)
+        shown = [out] if path != out else written
+        _out(args, f"{', '.join(shown)}: robot '{project.robot.name}' as URDF")
     elif args.h5:
-        names = h5file.export_results(args.project, out, None if args.result is None else [args.result])
+        names = h5file.export_results(args.project, path, None if args.result is None else [args.result])
         _out(args, f"{out}: results {', '.join(names)}")
     else:
         name = _pick_result(project, args.result)
         fields = None if not args.fields else [f.strip() for f in args.fields.split(",") if f.strip()]
-        headers = csv_io.export_result_csv(args.project, name, out, fields)
+        headers = csv_io.export_result_csv(args.project, name, path, fields)
         _out(args, f"{out}: result '{name}', {project.results[name].n_samples} rows, "
                    f"{len(headers)} columns")
-    return EXIT_OK
 
 
 def _cmd_import_csv(args) -> int:
@@ -299,8 +339,8 @@ def _cmd_import_csv(args) -> int:
         raise type(exc)(f"{args.csv}: {exc}") from None
     project.add_trajectory(name, spec)
     save_project(project, args.project)
-    print(f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
-          f"{traj.duration:g} s)")
+    _out(args, f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
+               f"{traj.duration:g} s)")
     return EXIT_OK
 
 
@@ -333,30 +373,37 @@ def _cmd_compare(args) -> int:
         task = dc.replace(task, duration=args.duration)
     if args.duration is not None and not args.duration > 0:
         raise MBMAPError(f"--duration must be > 0 s, got {args.duration}")
-    rows = compare.compare(candidates, task)
-    print(compare.table(rows))
+    bar = _progress(args, "compare", "candidate")
+    try:
+        rows = compare.compare(candidates, task, progress=bar)
+    finally:
+        bar.close()
+    args.stdout_taken = writes_to_stdout(args.csv)
+    _out(args, compare.table(rows))
     if args.csv:
-        compare.write_csv(rows, args.csv)
+        with output_path(args.csv, ".csv") as path:
+            compare.write_csv(rows, path)
     return EXIT_OK
 
 
 def _cmd_simulate(args) -> int:
-    from .progress import ProgressBar
     from .simulation import simulate_into_project
-    bar = ProgressBar(sys.stderr, enabled=False if args.quiet else None, label="simulating ")
+    integration = _progress(args, "simulate", unit="ms")
 
     def sim_progress(t, duration):
-        bar(int(round(1000 * t)), int(round(1000 * duration)))     # in ms
+        integration(int(round(1000 * t)), int(round(1000 * duration)))    # simulated time [ms]
+    bar = _progress(args, "simulate: results")
     try:
         sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track,
-                                       sim_progress=sim_progress)
+                                       progress=bar, sim_progress=sim_progress)
     finally:
+        integration.close()
         bar.close()
-    print(f"{args.project}: simulated {sim.simulated:.6g} s of {args.duration:g} s "
-          f"({sim.n_evaluations} dynamics evaluations, closure residual ≤ "
-          f"{sim.closure_residual.max():.2g} m) into trajectory '{args.name}' with its results")
+    _out(args, f"{args.project}: simulated {sim.simulated:.6g} s of {args.duration:g} s "
+         f"({sim.n_evaluations} dynamics evaluations, closure residual ≤ "
+         f"{sim.closure_residual.max():.2g} m) into trajectory '{args.name}' with its results")
     if sim.stop_reason:
-        print(f"{args.project}: the simulation stopped early: {sim.stop_reason}")
+        _out(args, f"{args.project}: the simulation stopped early: {sim.stop_reason}")
     return EXIT_OK
 
 
@@ -364,38 +411,51 @@ def _cmd_analyze(args) -> int:
     from . import analysis_store
     if args.reach is None and args.payload_limits is None:
         raise MBMAPError("mbmap analyze: give --reach N and/or --payload-limits E1,E2,...")
+    stages = [s for s in (args.reach, args.payload_limits) if s is not None]
+    bar = _progress(args, "analyze", "analysis")
+    try:
+        return _analyses(args, analysis_store, bar, len(stages))
+    finally:
+        bar.close()
+
+
+def _analyses(args, analysis_store, bar, n_stages: int) -> int:
+    bar(0, n_stages)
     if args.reach is not None:
         if args.reach < 1:
             raise MBMAPError(f"--reach: needs at least 1 sample, got {args.reach}")
         ws = analysis_store.store_reach_map(args.project, args.reach)
+        bar(1, n_stages)
         valid = int(ws["valid"].sum())
-        print(f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
-              f"tool point {float(np.max(np.linalg.norm(ws['points'][ws['valid']], axis=1), initial=0)):.4g} m")
+        _out(args, f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
+                   f"tool point {float(np.max(np.linalg.norm(ws['points'][ws['valid']], axis=1), initial=0)):.4g} m")
     if args.payload_limits is not None:
         try:
             limits = [float(x) for x in args.payload_limits.split(",")]
         except ValueError:
             raise MBMAPError(f"--payload-limits: not numbers: {args.payload_limits!r}") from None
         cap = analysis_store.store_payload_capacity(args.project, limits, args.trajectory)
-        print(f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
-              f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
+        bar(n_stages, n_stages)
+        _out(args, f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
+                   f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
     return EXIT_OK
 
 
 def _cmd_sweep(args) -> int:
-    from .progress import SweepProgressLine
     from .sweep_run import define_sweep, remove_sweep, run_sweep
     from .sweep_spec import write_definition
     from .sweep_store import read_sweep, sweep_names
     if args.list:
         for name in sweep_names(args.project):
             tab = read_sweep(args.project, name)
-            print(f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
-                  f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
+            _out(args, f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
+                       f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
         return EXIT_OK
     if args.export_definition:
         tab = read_sweep(args.project, args.name)
-        write_definition(tab.definition_text, args.export_definition)
+        args.stdout_taken = writes_to_stdout(args.export_definition)
+        with output_path(args.export_definition, ".json") as path:
+            write_definition(tab.definition_text, path)
         _out(args, f"{args.export_definition}: definition of sweep {tab.name!r}")
         return EXIT_OK
     if args.delete:
@@ -416,10 +476,10 @@ def _cmd_sweep(args) -> int:
         name = define_sweep(args.project, text, restart=args.restart, source=args.define).name
     elif args.restart:
         raise MBMAPError("mbmap sweep --restart: give the definition again with --define")
-    line = SweepProgressLine(name or "sweep", enabled=not args.quiet)
+    line = _progress(args, f"sweep {name or ''}".strip(), "candidate")
     try:
         s = run_sweep(args.project, name, scheduler=args.scheduler, workers=args.workers,
-                      serial=args.serial, progress=line)
+                      serial=args.serial, progress=line.sweep)
     except KeyboardInterrupt:
         line.close()
         print("mbmap sweep: interrupted; the candidates evaluated so far are kept (run again "
@@ -463,10 +523,6 @@ def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None):
-    print(f"mbmap: warning: {_one_line(message)}", file=sys.stderr)
-
-
 def main(argv=None) -> int:
     """Run the command line with `argv` (default sys.argv[1:]); returns the exit code."""
     try:
@@ -476,18 +532,22 @@ def main(argv=None) -> int:
                             f"(see 'mbmap {args.command} --help')")
     except _ArgError as exc:
         print(_one_line(exc), file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return EXIT_USAGE
     except SystemExit as exc:                  # --help, --version
         return exc.code if isinstance(exc.code, int) else EXIT_OK
     where = f"mbmap {args.command}"
-    with warnings.catch_warnings():
-        warnings.simplefilter("default")
-        warnings.showwarning = _show_warning
+    level = {0: logging.WARNING, 1: logging.INFO}.get(args.verbose, logging.DEBUG)
+    with command_output(level):
         try:
             return args.func(args)
+        except _ArgError as exc:               # options that do not go together
+            print(_one_line(exc), file=sys.stderr)
+            return EXIT_USAGE
         except MBMAPError as exc:
             print(f"{where}: error: {_one_line(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT
+        except BrokenPipeError:                # the reader of our output went away
+            return silence_closed_pipe()
         except OSError as exc:                 # a file problem no layer translated
             name = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
             print(f"{where}: error: {name}{exc.strerror or _one_line(exc)}", file=sys.stderr)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import os
 from contextlib import contextmanager
 
@@ -27,12 +28,14 @@ import numpy as np
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.engine.evaluate import Result
 
-from . import robot_json
+from . import h5scales, robot_json
 from .atomic import atomic_path, describe_os_error
 from .h5results import read_group, read_info, write_result
 from .project import Project, check_name
 from .trajectory_spec import KINDS, TrajectorySpec
 from .version import MBMAP_VERSION
+
+log = logging.getLogger(__name__)
 
 FORMAT = "mbmap-project"
 RESULTS_FORMAT = "mbmap-results"        # `mbmap export --h5`: results only
@@ -168,6 +171,7 @@ _READERS = {1: _read_v1}
 def load_project(path) -> Project:
     """The Project stored in `path` (robot, trajectory specs, result metadata)."""
     path = os.fspath(path)
+    log.debug("reading project %s", path)
     with open_file(path) as f:
         return _READERS[check_format(f, path)](f, path)
 
@@ -245,10 +249,10 @@ def rewrite(project: Project, path, *, keep=(), source=None):
                     for name in keep:
                         if name not in res:
                             raise ProjectFileError(f"{src}: no result named {name!r} to keep")
-                        s.copy(res[name], f["results"], name)
+                        h5scales.copy_group(res[name], f["results"], name)
                     for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
                         if group in s:
-                            s.copy(s[group], f, group)
+                            h5scales.copy_group(s[group], f, group)
                 finally:
                     s.close()
             yield f
@@ -287,6 +291,8 @@ def save_project(project: Project, path, *, results: dict | None = None) -> None
                                        fingerprint=project.fingerprint(name))
     project.results = {**{n: project.results[n] for n in keep}, **infos}
     project.path = path
+    log.info("saved project %s (%d trajectories, %d results)", path, len(project.trajectories),
+             len(project.results))
 
 
 def export_results(project_path, out, names=None) -> list:
@@ -308,5 +314,5 @@ def export_results(project_path, out, names=None) -> list:
             write_robot(f, project.robot)
             g = f.create_group("results", track_order=True)
             for n in names:
-                s.copy(s["results"][n], g, n)
+                h5scales.copy_group(s["results"][n], g, n)
     return names

@@ -20,7 +20,7 @@ from mbmap.engine.model import PRISMATIC, Model
 
 from mbmap.engine.sizing import SizingAccumulator
 
-from . import h5sizing
+from . import h5scales, h5sizing
 from .project import ResultInfo
 from .version import MBMAP_VERSION
 
@@ -177,6 +177,7 @@ class ResultWriter:
         h5sizing.write(self.group, self.sizing)
         if note:
             self.group.attrs["note"] = note
+        h5scales.attach(self.group, self.datasets)
         self.group.attrs["seconds"] = float(seconds)
         self.group.attrs["complete"] = 1
         return ResultInfo(self.group.name.rsplit("/", 1)[-1], self.group.attrs["fingerprint"],
