@@ -103,7 +103,7 @@ def run(args) -> int:
     if args.check is not None:
         found = violations_text(selection, checks)
         print(found or "every drive fits on every trajectory")
-        print(f"{args.project}: stored as analysis 'drive_selection' (given drives)")
+        _status(args, f"{args.project}: stored as analysis 'drive_selection' (given drives)")
         return 0
     if args.candidates:
         print(candidates_text(selection, args.candidates))
@@ -117,5 +117,11 @@ def run(args) -> int:
         j, closest = short[0]
         raise MBMAPError(f"no motor + gearbox of the catalogues fits joint {j + 1} "
                          f"({names[j]}): {failure_text(closest.failures[0])}; nothing stored")
-    print(f"{args.project}: stored as analysis 'drive_selection'")
+    _status(args, f"{args.project}: stored as analysis 'drive_selection'")
     return 0
+
+
+def _status(args, text: str) -> None:
+    """A line about what was done (not the requested report): silenced by --quiet."""
+    if not getattr(args, "quiet", False):
+        print(text)
