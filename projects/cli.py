@@ -23,7 +23,7 @@ import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
-from . import cli_catalog, cli_size
+from . import cli_catalog, cli_completion, cli_size
 from .cli_logging import command_output
 from .cli_output import output_path, silence_closed_pipe, writes_to_stdout
 from .version import MBMAP_VERSION
@@ -164,6 +164,7 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--dock", metavar="NAME", help="bring this panel to the front, e.g. sweeps")
     s.set_defaults(func=_cmd_gui)
     cli_catalog.add_commands(sub)
+    cli_completion.add_command(sub)
     for command in sub.choices.values():
         if not any("--quiet" in a.option_strings for a in command._actions):
             command.add_argument("--quiet", "-q", action="store_true",
