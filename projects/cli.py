@@ -306,9 +306,17 @@ def _export_to(args, project, path, out) -> None:
         _out(args, f"{out}: robot '{project.robot.name}' as MJCF")
     elif args.urdf:
         from .urdf import export_urdf
-        written = export_urdf(project.robot.build(), path, project.robot.name, ros=args.ros)
+        model = project.robot.build()
+        limits = None
+        if args.ros:
+            from .drive_store import joint_limits
+            limits = joint_limits(args.project, model.active_names)
+        written = export_urdf(model, path, project.robot.name, ros=args.ros, limits=limits)
         shown = [out] if path != out else written
-        _out(args, f"{', '.join(shown)}: robot '{project.robot.name}' as URDF")
+        _out(args, f"{', '.join(shown)}: robot '{project.robot.name}' as URDF"
+             + ("" if not args.ros else ", effort and velocity limits from the stored drive "
+                "selection" if limits is not None else ", no stored drive selection (mbmap size): "
+                "effort and velocity limits are placeholders"))
     elif args.h5:
         names = h5file.export_results(args.project, path, None if args.result is None else [args.result])
         _out(args, f"{out}: results {', '.join(names)}")

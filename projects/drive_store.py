@@ -213,3 +213,23 @@ def read_selection(path) -> dict | None:
                           {name: t["fingerprint"] for name, t in out["trajectories"].items()})
     out["stale"] = stale
     return out
+
+
+def joint_limits(path, active_names) -> tuple | None:
+    """(effort, velocity), each (n_active,), of the drives stored in `path`'s selection at the
+    joint side: effort the smaller of the motor's peak torque times the gear ratio and the
+    gearbox's peak output torque [N m or N], velocity the smaller of the motor's and the
+    gearbox input's maximum speed over the ratio [rad/s or m/s]. None without a stored
+    selection, or when it was made for other joints than `active_names`."""
+    stored = read_selection(path)
+    if stored is None or list(stored["attrs"].get("joints", [])) != list(active_names):
+        return None
+    ratings = next(iter(stored["trajectories"].values()), None)
+    if ratings is None:
+        return None
+    ratio = np.abs(stored["ratio"])
+    effort = np.minimum(ratings["motor_peak_torque_rating"] * ratio,
+                        ratings["gearbox_peak_torque_rating"])
+    velocity = np.minimum(ratings["motor_speed_rating"],
+                          ratings["gearbox_input_speed_rating"]) / ratio
+    return effort, velocity

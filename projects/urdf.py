@@ -102,8 +102,12 @@ def _fixed(robot, name, parent, position, rotation):
     ET.SubElement(j, "child", link=name)
 
 
-def to_urdf(model: Model, name: str = "robot", *, ros: bool = False) -> tuple[str, dict]:
-    """(URDF text, loops description) of an assembled model; `ros`: the ROS flavour."""
+def to_urdf(model: Model, name: str = "robot", *, ros: bool = False,
+            limits: tuple | None = None) -> tuple[str, dict]:
+    """(URDF text, loops description) of an assembled model; `ros`: the ROS flavour.
+    `limits`: (effort, velocity), each (n_active,), the active joints' joint-side limits
+    [N m or N; rad/s or m/s] written in their <limit>; without them, and for passive joints,
+    placeholders that limit nothing (JOINT_EFFORT, JOINT_VELOCITY)."""
     named = ros_name if ros else link_name
     base, tool = ("base_link", "tool0") if ros else ("base", "tool")
     robot = ET.Element("robot", name=named(name))
@@ -140,7 +144,9 @@ def to_urdf(model: Model, name: str = "robot", *, ros: bool = False) -> tuple[st
             ET.SubElement(joint, "axis", xyz=_fmt([0, 0, 1] if kind == REVOLUTE else model.axis[b]))
             i = model.coord[b]
             lo, hi = model.coord_lower[i], model.coord_upper[i]
-            attrs = {"effort": f"{JOINT_EFFORT:g}", "velocity": f"{JOINT_VELOCITY:g}"}
+            effort, velocity = ((limits[0][i], limits[1][i]) if limits is not None
+                                and i < model.n_active else (JOINT_EFFORT, JOINT_VELOCITY))
+            attrs = {"effort": f"{effort:.6g}", "velocity": f"{velocity:.6g}"}
             if kind == REVOLUTE and not (np.isfinite(lo) and np.isfinite(hi)):
                 joint.set("type", "continuous")
             else:
@@ -185,11 +191,11 @@ def to_urdf(model: Model, name: str = "robot", *, ros: bool = False) -> tuple[st
 
 
 def export_urdf(model: Model, path, name: str = "robot", *, check: bool = True,
-                ros: bool = False) -> list[str]:
+                ros: bool = False, limits: tuple | None = None) -> list[str]:
     """Write the URDF (and, for closed chains, `<path>.loops.json`) atomically; returns paths.
     With `check`, MuJoCo and Pinocchio (those installed) must load it first; `ros`: the ROS
     flavour."""
-    text, loops = to_urdf(model, name, ros=ros)
+    text, loops = to_urdf(model, name, ros=ros, limits=limits)
     written = [os.fspath(path)]
     with atomic_path(path, "URDF") as tmp:
         with open(tmp, "w", encoding="utf-8") as f:
