@@ -32,7 +32,7 @@ _TOP = {"format", "version", "units", "name", "modules", "connections", "base", 
         "base_motion", "gravity", "payload", "actuators",
         "$schema"}                  # where editors find the JSON Schema (docs/robot.schema.json)
 _PLACEMENT = ("position", "euler")
-_MOTION = ("omega", "omega_dot", "accel", "velocity", "orientation")
+BASE_MOTION_KEYS = ("omega", "omega_dot", "accel", "velocity", "orientation")
 _PAYLOAD = ("mass", "com", "inertia", "force", "moment")
 _ACTUATOR = ("gear_ratio", "rotor_inertia", "viscous", "coulomb", "coulomb_negative")
 _NULLABLE = {"coulomb_negative"}          # null: the same as "coulomb"
@@ -70,7 +70,7 @@ def to_dict(robot: RobotSpec, *, name=True, full=False) -> dict:
         "base": {key: _vec(getattr(robot.base, key), f"base.{key}") for key in _PLACEMENT},
         "tool": {key: _vec(getattr(robot.tool, key), f"tool.{key}") for key in _PLACEMENT},
         "base_motion": {key: _vec(getattr(robot.base_motion, key), f"base_motion.{key}")
-                        for key in _MOTION},
+                        for key in BASE_MOTION_KEYS},
         "gravity": _vec(robot.gravity, "gravity"),
         "payload": {"mass": _finite(p.mass, "payload.mass"), "com": _vec(p.com, "payload.com"),
                     "inertia": [_vec(row, f"payload.inertia[{i}]") for i, row in enumerate(p.inertia)],
@@ -214,7 +214,7 @@ def from_dict(d, source: str = "robot description") -> RobotSpec:
     base, tool = (Placement(**{k: r.vec(v, f"{key}.{k}") for k, v in
                                r.obj(d.get(key, {}), key, _PLACEMENT).items()}) for key in ("base", "tool"))
     motion = BaseMotion(**{k: r.vec(v, f"base_motion.{k}") for k, v in
-                           r.obj(d.get("base_motion", {}), "base_motion", _MOTION).items()})
+                           r.obj(d.get("base_motion", {}), "base_motion", BASE_MOTION_KEYS).items()})
     gravity = r.vec(d.get("gravity", [0.0, 0.0, -9.81]), "gravity")
     return RobotSpec(modules=tuple(modules), connections=connections,
                      name=r.text(d.get("name", "robot"), "name"), base=base, tool=tool,

@@ -12,7 +12,7 @@ import math
 
 from mbmap.module_library.registry import all_types
 
-from .robot_json import FORMAT, UNITS, VERSION
+from .robot_json import BASE_MOTION_KEYS, FORMAT, UNITS, VERSION
 
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
@@ -92,8 +92,10 @@ def robot_schema() -> dict:
                             "description": "between consecutive modules (one fewer than modules)"},
             "base": placement,
             "tool": placement,
-            "base_motion": _object({k: _vector() for k in ("omega", "omega_dot", "accel", "velocity")},
-                                   "motion of the base: [rad/s], [rad/s^2], [m/s^2], [m/s]"),
+            "base_motion": _object({k: _vector() for k in BASE_MOTION_KEYS},
+                                   "motion of the base: omega [rad/s], omega_dot [rad/s^2], "
+                                   "accel [m/s^2], velocity [m/s], orientation (X-Y-Z Euler "
+                                   "angles of the platform the base stands on) [rad]"),
             "gravity": _vector(description="[m/s^2]"),
             "payload": _object({"mass": {**nonnegative, "description": "[kg]"},
                                 "com": _vector(description="[m]"),
