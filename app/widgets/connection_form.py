@@ -34,7 +34,7 @@ class ConnectionForm(QWidget):
         self.fields = []
         for k, axis in enumerate(_AXES):
             f = NumberField("rad", check=_finite, step=5.0,
-                            tooltip=f"X-Y-Z Euler angle {k + 1}, {axis} [°]: rotation from the "
+                            tooltip=f"X-Y-Z Euler angle {k + 1}, {axis} [{{unit}}]: rotation from the "
                                     "output frame of the module before to the input frame of the "
                                     "module after")
             f.edited.connect(self._edited)

@@ -72,7 +72,8 @@ class NumberField(QWidget):
     """A spin box for one SI quantity. `check(value_si)` raises to refuse a value (its message
     is shown); `edited(value_si)` is emitted for accepted values, `refused(message)` for
     refused ones. `error_label` (optional) is where messages go (else a tooltip and a red
-    background). `apply_units()` shows it again in the current Units preference."""
+    background). `apply_units()` shows it again in the current Units preference; a `{unit}` in
+    `tooltip` is replaced by the unit shown."""
 
     edited = Signal(float)
     refused = Signal(str)
@@ -90,12 +91,11 @@ class NumberField(QWidget):
         self.spin.setKeyboardTracking(False)
         self.spin.setCorrectionMode(QAbstractSpinBox.CorrectionMode.CorrectToPreviousValue)
         self.spin.setAccelerated(True)
-        self.spin.setToolTip(tooltip)
         self.spin.setMinimumWidth(80)
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.spin)
-        self._tooltip = tooltip
+        self._tooltip_template = tooltip
         self.apply_units()
         self.spin.valueChanged.connect(self._changed)
         self.spin.refusedText.connect(self._refuse)
@@ -103,6 +103,8 @@ class NumberField(QWidget):
     def apply_units(self) -> None:
         """Suffix, decimals and step of the current Units preference; the value kept."""
         self.shown_unit, self.factor = units.display(self.unit)
+        self._tooltip = self._tooltip_template.replace("{unit}", self.shown_unit or "–")
+        self.spin.setToolTip(self._tooltip)
         self.spin.blockSignals(True)
         self.spin.setDecimals(self._decimals if self._decimals is not None
                               else units.decimals_for(self.shown_unit))

@@ -45,23 +45,23 @@ class RobotForm(QScrollArea):
 
         V = VectorField
         group("Base placement (world frame)", [
-            ("base.position", "Position", V("m", tooltip="Base frame origin in the world [mm]")),
-            ("base.euler", "X-Y-Z Euler", V("rad", tooltip="Base frame orientation [°]")),
+            ("base.position", "Position", V("m", tooltip="Base frame origin in the world [{unit}]")),
+            ("base.euler", "X-Y-Z Euler", V("rad", tooltip="Base frame orientation [{unit}]")),
         ])
         group("Gravity and base motion (world frame)", [
             ("gravity", "Gravity", V("m/s²", tooltip="Gravitational acceleration [m/s²]")),
-            ("motion.omega", "Angular velocity", V("rad/s", tooltip="Base angular velocity [°/s]")),
-            ("motion.omega_dot", "Angular accel.", V("rad/s^2", tooltip="Base angular acceleration [°/s²]")),
+            ("motion.omega", "Angular velocity", V("rad/s", tooltip="Base angular velocity [{unit}]")),
+            ("motion.omega_dot", "Angular accel.", V("rad/s^2", tooltip="Base angular acceleration [{unit}]")),
             ("motion.accel", "Linear accel.", V("m/s²", tooltip="Base origin acceleration [m/s²]")),
-            ("motion.velocity", "Linear velocity", V("m/s", tooltip="Base origin velocity [mm/s]; enters energies and base power only")),
+            ("motion.velocity", "Linear velocity", V("m/s", tooltip="Base origin velocity [{unit}]; enters energies and base power only")),
         ])
         group("Tool (last module's output frame)", [
-            ("tool.position", "Offset", V("m", tooltip="Tool point in the last module's output frame [mm]")),
-            ("tool.euler", "X-Y-Z Euler", V("rad", tooltip="Tool frame orientation [°]")),
+            ("tool.position", "Offset", V("m", tooltip="Tool point in the last module's output frame [{unit}]")),
+            ("tool.euler", "X-Y-Z Euler", V("rad", tooltip="Tool frame orientation [{unit}]")),
         ])
         group("Payload (tool frame)", [
             ("payload.mass", "Mass", NumberField("kg", check=_nonneg, tooltip="Payload mass [kg], >= 0")),
-            ("payload.com", "Centre of mass", V("m", tooltip="Payload centre of mass in the tool frame [mm]")),
+            ("payload.com", "Centre of mass", V("m", tooltip="Payload centre of mass in the tool frame [{unit}]")),
             ("payload.idiag", "Ixx Iyy Izz", V("kg m^2", labels=("xx", "yy", "zz"), tooltip="Payload inertia about its COM, tool frame [kg m²]")),
             ("payload.ioff", "Ixy Ixz Iyz", V("kg m^2", labels=("xy", "xz", "yz"), tooltip="Payload products of inertia, tool frame [kg m²]")),
             ("payload.force", "Applied force", V("N", tooltip="Force the environment applies to the tool, tool frame [N]")),

@@ -120,3 +120,14 @@ def test_duration_reads_a_decimal_comma_and_units(make_window, qtbot, typed, sec
     w.docks["trajectory"].raise_()
     type_into(qtbot, w.traj_editor.duration, typed)
     assert w.doc.snapshot.trajectory.params["duration"] == pytest.approx(seconds)
+
+
+def test_base_tool_and_connection_tooltips_name_the_shown_unit(make_window, restore_units):
+    w = make_window(RobotSpec.from_sequence("2 3"))
+    position = w.robot_form.f["base.position"].fields[0].spin
+    euler = w.robot_form.f["base.euler"].fields[0].spin
+    assert "[mm]" in position.toolTip() and "[°]" in euler.toolTip()
+    w.units_actions[("length", "m")].trigger()
+    w.units_actions[("angle", "rad")].trigger()
+    assert "[m]" in position.toolTip() and "[mm]" not in position.toolTip()
+    assert "[rad]" in euler.toolTip() and "°" not in euler.toolTip()
