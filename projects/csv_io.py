@@ -193,7 +193,8 @@ def _text(v):
 
 
 def _headers(field, shape, attrs) -> list:
-    """One header per element of a per-sample `shape`, in C order."""
+    """One header per element of a per-sample `shape`, in C order, each with its unit
+    (`[-]` for a dimensionless quantity)."""
     labs = [_text(attrs[k]) for k in ("columns", "components", "subcomponents") if k in attrs]
     labs = labs[:len(shape)]
     if len(labs) < len(shape):
@@ -205,7 +206,7 @@ def _headers(field, shape, attrs) -> list:
     for ix in idx:
         name = field + (":" + ".".join(labs[a][i] for a, i in enumerate(ix)) if len(ix) else "")
         u = col_units[ix[0]] if col_units is not None else unit
-        out.append(f"{name} [{u}]" if u else name)
+        out.append(f"{name} [{u or '-'}]")          # [-]: dimensionless
     return out
 
 

@@ -68,7 +68,7 @@ def test_export_round_trips_every_number(t3_file, tmp_path):
         rows = list(csv.reader(fh))
     assert rows[0] == headers and len(rows) == 1 + res.n_samples
     assert headers[:2] == ["time [s]", "q:1_base_revolute/turn [rad]"]
-    assert "body_rotation:3_wrist/flange.z.x" in headers
+    assert "body_rotation:3_wrist/flange.z.x [-]" in headers   # dimensionless, said so
     assert "effort:2_seven_bar/C [N m]" in headers and "kinetic_energy [J]" in headers
     data = np.array(rows[1:], dtype=float)
     flat = np.concatenate([res[f].reshape(res.n_samples, -1) for f in res.arrays], axis=1)
