@@ -17,6 +17,7 @@ from mbmap.module_library import RobotSpec, lookup
 from mbmap.projects.compare import FIGURES, compare
 
 from .plot_style import style_plot
+from .stale import StaleMark
 
 REACH_SAMPLES = 3000
 CURRENT = "current"
@@ -47,6 +48,7 @@ class AnalysisPanel(QWidget):
         self.model = None
         self.reach = None           # the last workspace_map dict shown
         self.rows = None            # the last compare rows shown
+        self._reach_for = self._compare_for = None     # the robot each was computed for
         self._prefill = ""          # the sequence last put in the line edit for the designer
         self.tabs = QTabWidget()
         self.tabs.addTab(self._make_reach(), "Reach")
@@ -88,6 +90,7 @@ class AnalysisPanel(QWidget):
         layout.addLayout(top)
         layout.addWidget(self.reach_error)
         layout.addWidget(self.reach_plots, 1)
+        self.reach_stale = StaleMark(layout, greyed=(self.reach_plots,))
         self.reach_button.clicked.connect(self.compute_reach)
         return page
 
@@ -120,6 +123,7 @@ class AnalysisPanel(QWidget):
         layout.addWidget(self.compare_error)
         layout.addWidget(self.table, 1)
         layout.addWidget(self.best_label)
+        self.compare_stale = StaleMark(layout, greyed=(self.table, self.best_label))
         self.compare_button.clicked.connect(self.compare)
         self.sequences.returnPressed.connect(self.compare)
         return page
@@ -130,6 +134,7 @@ class AnalysisPanel(QWidget):
         if robot != self.robot:
             self.model = None
         self.robot = robot
+        self._mark_shown()
         if model is not None:
             self.model = model
         try:
@@ -167,8 +172,18 @@ class AnalysisPanel(QWidget):
             self.model = self.robot.build()
         return workspace_map(self.model, REACH_SAMPLES, seed=0)
 
+    def _mark_shown(self) -> None:
+        """Grey a reach map or comparison computed for another state of the robot."""
+        for mark, shown_for, what in ((self.reach_stale, self._reach_for, "reach map"),
+                                      (self.compare_stale, self._compare_for, "comparison")):
+            if shown_for is not None:
+                mark.set_current(shown_for == self.robot, f"{what} of the robot before the "
+                                 "last change; compute it again for this one", at_once=True)
+
     def show_reach(self, data: dict) -> None:
         self.reach = data
+        self._reach_for = self.robot
+        self._mark_shown()
         valid = np.asarray(data["valid"], dtype=bool)
         pts = np.asarray(data["points"], dtype=float)[valid]
         m = np.asarray(data["manipulability"], dtype=float)[valid]
@@ -205,6 +220,8 @@ class AnalysisPanel(QWidget):
 
     def show_rows(self, rows) -> None:
         self.rows = rows
+        self._compare_for = self.robot
+        self._mark_shown()
         self.table.setColumnCount(len(rows))
         self.table.setHorizontalHeaderLabels([r["label"] for r in rows])
         best = min(range(len(rows)), key=lambda i: rows[i]["peak_effort"])

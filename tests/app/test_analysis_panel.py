@@ -71,3 +71,30 @@ def test_out_of_reach_candidate_is_reported(make_window):
     panel.sequences.setText("2 3 3 5")
     assert not panel.compare()
     assert "out of reach" in panel.compare_error.text()
+
+
+def test_results_of_an_earlier_robot_are_marked_not_current(make_window, qtbot):
+    from PySide6.QtCore import Qt
+
+    from .test_undo_status import focus, type_into
+
+    w = make_window(RobotSpec.from_sequence("2 3 3 5"))
+    panel = w.analysis_panel
+    panel.reach_button.click()
+    panel.sequences.setText("2 8 5")
+    panel.compare_button.click()
+    marks = (panel.reach_stale, panel.compare_stale)
+    assert all(m.current and not m.greyed for m in marks)
+    w.assembly.select("module", 1)
+    spin = w.param_form.fields["h_j"].spin
+    focus(w, qtbot, spin)
+    type_into(qtbot, spin, "90")                            # the elbow's joint height [mm]
+    assert w.doc.robot != panel._reach_for                 # the edit reached the document
+    for m in marks:
+        assert not m.current and m.greyed and not m.banner.isHidden()
+        assert "compute it again" in m.banner.text()
+    assert not panel.reach_plots.isEnabled() and not panel.table.isEnabled()
+    qtbot.keyClick(spin.lineEdit(), Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)   # undo
+    assert w.doc.robot == panel._reach_for
+    assert all(m.current and not m.greyed for m in marks)
+    assert panel.reach_plots.isEnabled() and panel.table.isEnabled()
