@@ -157,9 +157,13 @@ class PlanarClosure(GeneralClosure):
 
 
 def closure_kernel(st: ModuleStructure) -> GeneralClosure:
-    """The fastest kernel that applies to the module (cached on the structure)."""
+    """The fastest kernel that applies to the module, decided by its structure (cached on the
+    structure): planar, spherical (axis cuts only) or general."""
+    from .spherical_closure import SphericalClosure
+
     kernel = st.__dict__.get("_kernel")
     if kernel is None:
-        kernel = PlanarClosure(st) if PlanarClosure.applies(st) else GeneralClosure(st)
+        kind = next((k for k in (PlanarClosure, SphericalClosure) if k.applies(st)), GeneralClosure)
+        kernel = kind(st)
         object.__setattr__(st, "_kernel", kernel)
     return kernel
