@@ -24,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from mbmap.engine.rotations import rot_x
 from mbmap.engine.vec3 import cross_last
@@ -54,27 +55,21 @@ def _rz(angle):
 
 
 def _turn(d, R):
-    """exp(d×) R (n, 3, 3) for rotation vectors d (n, 3): Rodrigues' formula on R's columns."""
-    th2 = np.einsum("ni,ni->n", d, d)
-    th = np.sqrt(th2)
-    small = th < 1e-6
-    safe = np.where(small, 1.0, th)
-    a = np.where(small, 1.0 - th2 / 6.0, np.sin(th) / safe)[:, None, None]
-    b = np.where(small, 0.5 - th2 / 24.0, (1.0 - np.cos(th)) / (safe * safe))[:, None, None]
-    cols = np.swapaxes(R, 1, 2)                     # (n, column, 3)
-    dc = cross_last(d[:, None], cols)
-    return np.swapaxes(cols + a * dc + b * cross_last(d[:, None], dc), 1, 2)
+    """exp(d×) R (n, 3, 3) for rotation vectors d (n, 3)."""
+    return Rotation.from_rotvec(d).as_matrix() @ R
 
 
 def _solve3(J, F):
-    """J⁻¹ F for rows J (n, 3, 3), F (n, 3), by the rows' cross products; a step limited to
-    STEP_LIMIT rad, zero where J is singular (that sample then fails the closure check that
-    follows, which names it)."""
-    adj = cross_last(J[:, [1, 2, 0]], J[:, [2, 0, 1]])          # rows r1×r2, r2×r0, r0×r1
-    det = np.einsum("ni,ni->n", J[:, 0], adj[:, 0])
-    x = np.einsum("nl,nli->ni", F, adj)
-    ok = np.abs(det) > 1e-300
-    x = np.where(ok[:, None], x / np.where(ok, det, 1.0)[:, None], 0.0)
+    """J⁻¹ F for J (n, 3, 3), F (n, 3); a step limited to STEP_LIMIT rad, zero where J is
+    singular (that sample then fails the closure check that follows, which names it)."""
+    try:
+        x = np.linalg.solve(J, F[..., None])[..., 0]
+    except np.linalg.LinAlgError:            # some J exactly singular: by the adjugate
+        adj = cross_last(J[:, [1, 2, 0]], J[:, [2, 0, 1]])      # rows r1×r2, r2×r0, r0×r1
+        det = np.einsum("ni,ni->n", J[:, 0], adj[:, 0])
+        ok = np.abs(det) > 1e-300
+        x = np.einsum("nl,nli->ni", F, adj) / np.where(ok, det, 1.0)[:, None]
+    x = np.where(np.isfinite(x).all(axis=1, keepdims=True), x, 0.0)
     big = np.abs(x).max(axis=1, keepdims=True)
     return x / np.maximum(1.0, big / STEP_LIMIT)
 
@@ -116,12 +111,12 @@ class SphericalLegs:
         at qa until every |F| <= TOL (or MAX_ITER more)."""
         cos2 = np.cos(self.alpha2)
         err = np.full(len(qa), np.inf)
-        w_final = self.elbow_axes(qa)
+        w_path = self.elbow_axes(qa * (np.arange(1, steps + 1) / steps)[:, None, None])
         for it in range(steps + MAX_ITER):
             if it >= steps and err.max(initial=0.0) <= TOL:
                 break
-            w = w_final if it + 1 >= steps else self.elbow_axes(qa * ((it + 1) / steps))
-            v = np.einsum("nij,lj->nli", R, self.p)
+            w = w_path[min(it, steps - 1)]
+            v = self.p @ np.swapaxes(R, 1, 2)                       # (n, leg, 3): R p_l
             F = np.einsum("nli,nli->nl", w, v) - cos2
             err = np.abs(F).max(axis=1)
             R = _turn(-_solve3(cross_last(v, w), F), R)
