@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from mbmap.engine.rotations import rot_x
 from mbmap.engine.vec3 import cross_last
 
 TOL = 1e-14                 # |F| at convergence (dimensionless: cosines)
@@ -43,15 +42,6 @@ def _about_z(v):
 def _wrap_near(angle, ref):
     """angle (n, …) shifted by a multiple of 2π to within π of ref (…)."""
     return ref + (angle - ref + np.pi) % (2.0 * np.pi) - np.pi
-
-
-def _rz(angle):
-    """Rotations about z (…, 3, 3) by angles (…) [rad]."""
-    c, s = np.cos(angle), np.sin(angle)
-    out = np.zeros(np.shape(angle) + (3, 3))
-    out[..., 0, 0], out[..., 0, 1], out[..., 1, 0], out[..., 1, 1] = c, -s, s, c
-    out[..., 2, 2] = 1.0
-    return out
 
 
 def _turn(d, R):
@@ -90,10 +80,17 @@ class SphericalLegs:
     alpha2: np.ndarray
     home_passive: np.ndarray
 
-    def elbow_frames(self, qa):
-        """Each leg's elbow-joint frame before the elbow turns, in I (n, 3, 3, 3); its z is the
-        elbow axis w_i. qa (n, 3) the actuated coordinates [rad]."""
-        return self.R_base @ _rz(qa + self.theta) @ np.array([rot_x(a) for a in self.alpha1])
+    def in_elbow_frames(self, qa, x, legs):
+        """Vectors x (n, L, 3) in I, each in its leg's elbow-joint frame before the elbow turns
+        (n, L, 3); legs (L,) the leg of each vector, qa (n, 3) the actuated coordinates [rad].
+        The frame is R_base Rz(q + theta) Rx(alpha1)."""
+        x = np.einsum("lji,nlj->nli", self.R_base[legs], x)
+        ang = qa[:, legs] + self.theta[legs]
+        c, s = np.cos(ang), np.sin(ang)
+        y = c * x[..., 1] - s * x[..., 0]
+        ca, sa = np.cos(self.alpha1[legs]), np.sin(self.alpha1[legs])
+        return np.stack([c * x[..., 0] + s * x[..., 1], ca * y + sa * x[..., 2],
+                         ca * x[..., 2] - sa * y], axis=-1)
 
     def elbow_axes(self, qa):
         """Each leg's elbow axis w_i in I (n, 3, 3) for actuated coordinates qa (n, 3):
@@ -140,13 +137,19 @@ class SphericalLegs:
 
     def passive_angles(self, qa, R):
         """Passive coordinates (n, 4) — elbow 1, platform 1, elbow 2, elbow 3 — for actuated
-        coordinates qa (n, 3) and platform orientation R (n, 3, 3)."""
-        E = self.elbow_frames(qa)                                          # (n, 3, 3, 3)
-        v = np.einsum("nij,lj->nli", R, self.p)
-        elbow = _about_z(np.einsum("nlji,nlj->nli", E, v))                 # (n, 3)
-        distal1_end = E[:, 0] @ _rz(elbow[:, 0]) @ rot_x(self.alpha2[0])
-        M = np.swapaxes(distal1_end, 1, 2) @ R @ self.R_plat1               # Rz(platform 1)
-        plat = np.arctan2(M[:, 1, 0], M[:, 0, 0])
+        coordinates qa (n, 3) and platform orientation R (n, 3, 3). Each elbow angle places
+        its leg's platform axis; platform 1's angle turns leg 1's distal end onto the
+        platform body frame, whose x axis g is seen in leg 1's elbow frame."""
+        v = self.p @ np.swapaxes(R, 1, 2)                                   # (n, leg, 3)
+        g = R @ self.R_plat1[:, 0]
+        x = self.in_elbow_frames(qa, np.concatenate([v, g[:, None]], axis=1), [0, 1, 2, 0])
+        elbow = _about_z(x[:, :3])                                          # (n, 3)
+        h = x[:, 3]
+        ce, se = np.cos(elbow[:, 0]), np.sin(elbow[:, 0])
+        c2, s2 = np.cos(self.alpha2[0]), np.sin(self.alpha2[0])
+        # g's components along distal 1's end-frame x and y: Rz(elbow) Rx(alpha2) e_x, e_y
+        plat = np.arctan2(c2 * (ce * h[:, 1] - se * h[:, 0]) + s2 * h[:, 2],
+                          ce * h[:, 0] + se * h[:, 1])
         out = np.stack([elbow[:, 0], plat, elbow[:, 1], elbow[:, 2]], axis=1)
         return _wrap_near(out, self.home_passive)
 
