@@ -92,14 +92,16 @@ class SphericalLegs:
         return np.stack([c * x[..., 0] + s * x[..., 1], ca * y + sa * x[..., 2],
                          ca * x[..., 2] - sa * y], axis=-1)
 
-    def elbow_axes(self, qa):
+    def elbow_axes(self, qa, rate=False):
         """Each leg's elbow axis w_i in I (n, 3, 3) for actuated coordinates qa (n, 3):
-        w = R_base Rz(q + theta) (0, −sin alpha1, cos alpha1)."""
+        w = R_base Rz(q + theta) (0, −sin alpha1, cos alpha1); rate: ∂w_i/∂q_i instead."""
         ang = qa + self.theta
         sa, ca = np.sin(self.alpha1)[:, None], np.cos(self.alpha1)[:, None]
         Rb = self.R_base
-        return (np.sin(ang)[..., None] * (sa * Rb[:, :, 0]) - np.cos(ang)[..., None] * (sa * Rb[:, :, 1])
-                + ca * Rb[:, :, 2])
+        s, c = np.sin(ang)[..., None], np.cos(ang)[..., None]
+        if rate:
+            return c * (sa * Rb[:, :, 0]) + s * (sa * Rb[:, :, 1])
+        return s * (sa * Rb[:, :, 0]) - c * (sa * Rb[:, :, 1]) + ca * Rb[:, :, 2]
 
     def newton(self, qa, R, steps=1):
         """Platform orientations (n, 3, 3) closing the legs at actuated coordinates qa (n, 3),
@@ -107,22 +109,29 @@ class SphericalLegs:
         go from zero to qa in `steps` equal steps, one Newton iteration each; then iterations
         at qa until every |F| <= TOL (or MAX_ITER more)."""
         cos2 = np.cos(self.alpha2)
-        err = np.full(len(qa), np.inf)
         w_path = self.elbow_axes(qa * (np.arange(1, steps + 1) / steps)[:, None, None])
         for it in range(steps + MAX_ITER):
-            if it >= steps and err.max(initial=0.0) <= TOL:
-                break
             w = w_path[min(it, steps - 1)]
             v = self.p @ np.swapaxes(R, 1, 2)                       # (n, leg, 3): R p_l
             F = np.einsum("nli,nli->nl", w, v) - cos2
-            err = np.abs(F).max(axis=1)
+            if it + 1 >= steps and np.abs(F).max(initial=0.0) <= TOL:
+                break
             R = _turn(-_solve3(cross_last(v, w), F), R)
         return R
+
+    def predict(self, qa_from, R_from, qa_to):
+        """First-order prediction of the platform orientations (n, 3, 3) at actuated
+        coordinates qa_to (n, 3) from closed poses (qa_from, R_from): the rotation δ with
+        (v_l × w_l)·δ + (∂w_l/∂q_l · v_l) Δq_l = 0 (from the closed pose's Jacobian)."""
+        v = self.p @ np.swapaxes(R_from, 1, 2)
+        w, dw = self.elbow_axes(qa_from), self.elbow_axes(qa_from, rate=True)
+        g = np.einsum("nli,nli->nl", dw, v)
+        return _turn(_solve3(cross_last(v, w), -g * (qa_to - qa_from)), R_from)
 
     def platform_orientation(self, qa, max_step):
         """R (n, 3, 3): O in I for actuated coordinates qa (n, 3). Anchor samples spaced by at
         most `max_step` of active motion along the trajectory are followed from home (all at
-        once); every sample then starts from its preceding anchor."""
+        once); every sample then starts from the prediction of its preceding anchor."""
         n = qa.shape[0]
         if n == 0:
             return np.zeros((0, 3, 3))
@@ -133,7 +142,7 @@ class SphericalLegs:
         steps = max(1, int(np.ceil(np.abs(qa_anchor).max(initial=0.0) / max_step)))
         R_anchor = self.newton(qa_anchor, np.broadcast_to(np.eye(3), (len(anchors), 3, 3)), steps)
         owner = np.searchsorted(anchors, np.arange(n), side="right") - 1
-        return self.newton(qa, R_anchor[owner])
+        return self.newton(qa, self.predict(qa_anchor[owner], R_anchor[owner], qa))
 
     def passive_angles(self, qa, R):
         """Passive coordinates (n, 4) — elbow 1, platform 1, elbow 2, elbow 3 — for actuated
