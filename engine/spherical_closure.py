@@ -145,7 +145,9 @@ class SphericalClosure(GeneralClosure):
                 wz = Z * qd_t[k][:, None]                  # (J, 3, n): each joint's rate
                 w = np.cumsum(wz, axis=0)                  # body rates along the path
                 al = sum(cross(w[j - 1], wz[j]) for j in range(1, len(k)))
-                acc.append(cross(w[-1], cross(w[-1], u)) + (cross(al, u) if len(k) > 1 else 0.0))
+                wb = w[-1]                                 # ω×(ω×u) = ω (ω·u) − u |ω|²
+                a = wb * np.einsum("in,in->n", wb, u) - u * np.einsum("in,in->n", wb, wb)
+                acc.append(a + cross(al, u) if len(k) > 1 else a)
             d = acc[0] - acc[1]
             out[2 * c] = np.einsum("in,in->n", e1, d)
             out[2 * c + 1] = np.einsum("in,in->n", e2, d)

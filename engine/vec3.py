@@ -4,9 +4,15 @@ cosines and sines (n,). These few kernels are the engine's inner loop."""
 import numpy as np
 
 
+def _shape(a: np.ndarray, b: np.ndarray) -> tuple:
+    """The broadcast shape of a and b (the common case of equal shapes without numpy's
+    per-call bookkeeping)."""
+    return a.shape if a.shape == b.shape else np.broadcast_shapes(a.shape, b.shape)
+
+
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a × b for (3, n) batches."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out = np.empty(_shape(a, b))
     out[0] = a[1] * b[2] - a[2] * b[1]
     out[1] = a[2] * b[0] - a[0] * b[2]
     out[2] = a[0] * b[1] - a[1] * b[0]
@@ -16,7 +22,7 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def cross_last(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a × b for vectors along the last axis (…, 3), broadcast like np.cross but without its
     per-call axis bookkeeping (which dominates on the small batches of a closure solve)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out = np.empty(_shape(a, b))
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     np.subtract(a1 * b2, a2 * b1, out=out[..., 0])
