@@ -24,8 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
-from mbmap.engine.rotations import rot_x
 from mbmap.engine.vec3 import cross_last
 
 TOL = 1e-14                 # |F| at convergence (dimensionless: cosines)
@@ -44,37 +44,22 @@ def _wrap_near(angle, ref):
     return ref + (angle - ref + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def _rz(angle):
-    """Rotations about z (…, 3, 3) by angles (…) [rad]."""
-    c, s = np.cos(angle), np.sin(angle)
-    out = np.zeros(np.shape(angle) + (3, 3))
-    out[..., 0, 0], out[..., 0, 1], out[..., 1, 0], out[..., 1, 1] = c, -s, s, c
-    out[..., 2, 2] = 1.0
-    return out
-
-
 def _turn(d, R):
-    """exp(d×) R (n, 3, 3) for rotation vectors d (n, 3): Rodrigues' formula on R's columns."""
-    th2 = np.einsum("ni,ni->n", d, d)
-    th = np.sqrt(th2)
-    small = th < 1e-6
-    safe = np.where(small, 1.0, th)
-    a = np.where(small, 1.0 - th2 / 6.0, np.sin(th) / safe)[:, None, None]
-    b = np.where(small, 0.5 - th2 / 24.0, (1.0 - np.cos(th)) / (safe * safe))[:, None, None]
-    cols = np.swapaxes(R, 1, 2)                     # (n, column, 3)
-    dc = cross_last(d[:, None], cols)
-    return np.swapaxes(cols + a * dc + b * cross_last(d[:, None], dc), 1, 2)
+    """exp(d×) R (n, 3, 3) for rotation vectors d (n, 3)."""
+    return Rotation.from_rotvec(d).as_matrix() @ R
 
 
 def _solve3(J, F):
-    """J⁻¹ F for rows J (n, 3, 3), F (n, 3), by the rows' cross products; a step limited to
-    STEP_LIMIT rad, zero where J is singular (that sample then fails the closure check that
-    follows, which names it)."""
-    adj = cross_last(J[:, [1, 2, 0]], J[:, [2, 0, 1]])          # rows r1×r2, r2×r0, r0×r1
-    det = np.einsum("ni,ni->n", J[:, 0], adj[:, 0])
-    x = np.einsum("nl,nli->ni", F, adj)
-    ok = np.abs(det) > 1e-300
-    x = np.where(ok[:, None], x / np.where(ok, det, 1.0)[:, None], 0.0)
+    """J⁻¹ F for J (n, 3, 3), F (n, 3); a step limited to STEP_LIMIT rad, zero where J is
+    singular (that sample then fails the closure check that follows, which names it)."""
+    try:
+        x = np.linalg.solve(J, F[..., None])[..., 0]
+    except np.linalg.LinAlgError:            # some J exactly singular: by the adjugate
+        adj = cross_last(J[:, [1, 2, 0]], J[:, [2, 0, 1]])      # rows r1×r2, r2×r0, r0×r1
+        det = np.einsum("ni,ni->n", J[:, 0], adj[:, 0])
+        ok = np.abs(det) > 1e-300
+        x = np.einsum("nl,nli->ni", F, adj) / np.where(ok, det, 1.0)[:, None]
+    x = np.where(np.isfinite(x).all(axis=1, keepdims=True), x, 0.0)
     big = np.abs(x).max(axis=1, keepdims=True)
     return x / np.maximum(1.0, big / STEP_LIMIT)
 
@@ -95,19 +80,28 @@ class SphericalLegs:
     alpha2: np.ndarray
     home_passive: np.ndarray
 
-    def elbow_frames(self, qa):
-        """Each leg's elbow-joint frame before the elbow turns, in I (n, 3, 3, 3); its z is the
-        elbow axis w_i. qa (n, 3) the actuated coordinates [rad]."""
-        return self.R_base @ _rz(qa + self.theta) @ np.array([rot_x(a) for a in self.alpha1])
+    def in_elbow_frames(self, qa, x, legs):
+        """Vectors x (n, L, 3) in I, each in its leg's elbow-joint frame before the elbow turns
+        (n, L, 3); legs (L,) the leg of each vector, qa (n, 3) the actuated coordinates [rad].
+        The frame is R_base Rz(q + theta) Rx(alpha1)."""
+        x = np.einsum("lji,nlj->nli", self.R_base[legs], x)
+        ang = qa[:, legs] + self.theta[legs]
+        c, s = np.cos(ang), np.sin(ang)
+        y = c * x[..., 1] - s * x[..., 0]
+        ca, sa = np.cos(self.alpha1[legs]), np.sin(self.alpha1[legs])
+        return np.stack([c * x[..., 0] + s * x[..., 1], ca * y + sa * x[..., 2],
+                         ca * x[..., 2] - sa * y], axis=-1)
 
-    def elbow_axes(self, qa):
+    def elbow_axes(self, qa, rate=False):
         """Each leg's elbow axis w_i in I (n, 3, 3) for actuated coordinates qa (n, 3):
-        w = R_base Rz(q + theta) (0, −sin alpha1, cos alpha1)."""
+        w = R_base Rz(q + theta) (0, −sin alpha1, cos alpha1); rate: ∂w_i/∂q_i instead."""
         ang = qa + self.theta
         sa, ca = np.sin(self.alpha1)[:, None], np.cos(self.alpha1)[:, None]
         Rb = self.R_base
-        return (np.sin(ang)[..., None] * (sa * Rb[:, :, 0]) - np.cos(ang)[..., None] * (sa * Rb[:, :, 1])
-                + ca * Rb[:, :, 2])
+        s, c = np.sin(ang)[..., None], np.cos(ang)[..., None]
+        if rate:
+            return c * (sa * Rb[:, :, 0]) + s * (sa * Rb[:, :, 1])
+        return s * (sa * Rb[:, :, 0]) - c * (sa * Rb[:, :, 1]) + ca * Rb[:, :, 2]
 
     def newton(self, qa, R, steps=1):
         """Platform orientations (n, 3, 3) closing the legs at actuated coordinates qa (n, 3),
@@ -115,22 +109,29 @@ class SphericalLegs:
         go from zero to qa in `steps` equal steps, one Newton iteration each; then iterations
         at qa until every |F| <= TOL (or MAX_ITER more)."""
         cos2 = np.cos(self.alpha2)
-        err = np.full(len(qa), np.inf)
-        w_final = self.elbow_axes(qa)
+        w_path = self.elbow_axes(qa * (np.arange(1, steps + 1) / steps)[:, None, None])
         for it in range(steps + MAX_ITER):
-            if it >= steps and err.max(initial=0.0) <= TOL:
-                break
-            w = w_final if it + 1 >= steps else self.elbow_axes(qa * ((it + 1) / steps))
-            v = np.einsum("nij,lj->nli", R, self.p)
+            w = w_path[min(it, steps - 1)]
+            v = self.p @ np.swapaxes(R, 1, 2)                       # (n, leg, 3): R p_l
             F = np.einsum("nli,nli->nl", w, v) - cos2
-            err = np.abs(F).max(axis=1)
+            if it + 1 >= steps and np.abs(F).max(initial=0.0) <= TOL:
+                break
             R = _turn(-_solve3(cross_last(v, w), F), R)
         return R
+
+    def predict(self, qa_from, R_from, qa_to):
+        """First-order prediction of the platform orientations (n, 3, 3) at actuated
+        coordinates qa_to (n, 3) from closed poses (qa_from, R_from): the rotation δ with
+        (v_l × w_l)·δ + (∂w_l/∂q_l · v_l) Δq_l = 0 (from the closed pose's Jacobian)."""
+        v = self.p @ np.swapaxes(R_from, 1, 2)
+        w, dw = self.elbow_axes(qa_from), self.elbow_axes(qa_from, rate=True)
+        g = np.einsum("nli,nli->nl", dw, v)
+        return _turn(_solve3(cross_last(v, w), -g * (qa_to - qa_from)), R_from)
 
     def platform_orientation(self, qa, max_step):
         """R (n, 3, 3): O in I for actuated coordinates qa (n, 3). Anchor samples spaced by at
         most `max_step` of active motion along the trajectory are followed from home (all at
-        once); every sample then starts from its preceding anchor."""
+        once); every sample then starts from the prediction of its preceding anchor."""
         n = qa.shape[0]
         if n == 0:
             return np.zeros((0, 3, 3))
@@ -141,17 +142,23 @@ class SphericalLegs:
         steps = max(1, int(np.ceil(np.abs(qa_anchor).max(initial=0.0) / max_step)))
         R_anchor = self.newton(qa_anchor, np.broadcast_to(np.eye(3), (len(anchors), 3, 3)), steps)
         owner = np.searchsorted(anchors, np.arange(n), side="right") - 1
-        return self.newton(qa, R_anchor[owner])
+        return self.newton(qa, self.predict(qa_anchor[owner], R_anchor[owner], qa))
 
     def passive_angles(self, qa, R):
         """Passive coordinates (n, 4) — elbow 1, platform 1, elbow 2, elbow 3 — for actuated
-        coordinates qa (n, 3) and platform orientation R (n, 3, 3)."""
-        E = self.elbow_frames(qa)                                          # (n, 3, 3, 3)
-        v = np.einsum("nij,lj->nli", R, self.p)
-        elbow = _about_z(np.einsum("nlji,nlj->nli", E, v))                 # (n, 3)
-        distal1_end = E[:, 0] @ _rz(elbow[:, 0]) @ rot_x(self.alpha2[0])
-        M = np.swapaxes(distal1_end, 1, 2) @ R @ self.R_plat1               # Rz(platform 1)
-        plat = np.arctan2(M[:, 1, 0], M[:, 0, 0])
+        coordinates qa (n, 3) and platform orientation R (n, 3, 3). Each elbow angle places
+        its leg's platform axis; platform 1's angle turns leg 1's distal end onto the
+        platform body frame, whose x axis g is seen in leg 1's elbow frame."""
+        v = self.p @ np.swapaxes(R, 1, 2)                                   # (n, leg, 3)
+        g = R @ self.R_plat1[:, 0]
+        x = self.in_elbow_frames(qa, np.concatenate([v, g[:, None]], axis=1), [0, 1, 2, 0])
+        elbow = _about_z(x[:, :3])                                          # (n, 3)
+        h = x[:, 3]
+        ce, se = np.cos(elbow[:, 0]), np.sin(elbow[:, 0])
+        c2, s2 = np.cos(self.alpha2[0]), np.sin(self.alpha2[0])
+        # g's components along distal 1's end-frame x and y: Rz(elbow) Rx(alpha2) e_x, e_y
+        plat = np.arctan2(c2 * (ce * h[:, 1] - se * h[:, 0]) + s2 * h[:, 2],
+                          ce * h[:, 0] + se * h[:, 1])
         out = np.stack([elbow[:, 0], plat, elbow[:, 1], elbow[:, 2]], axis=1)
         return _wrap_near(out, self.home_passive)
 
