@@ -28,7 +28,9 @@ from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.engine.evaluate import Result
 
 from . import robot_json
-from .atomic import atomic_path, describe_os_error
+from .atomic import (atomic_path, describe_os_error, is_write_failure, remove_stale_temps,
+                     resolve_target)
+from .h5guard import audit, check_regular, create_checked, verify_stored
 from .h5results import read_group, read_info, write_result
 from .project import Project, check_name
 from .trajectory_spec import KINDS, TrajectorySpec
@@ -49,16 +51,16 @@ def _sha(text: str) -> str:
 
 # ---------------------------------------------------------------- opening and checking
 def open_h5(path, what: str = "project file") -> h5py.File:
-    """An HDF5 file opened read-only; ProjectFileError for a missing, unreadable or non-HDF5 file."""
+    """An HDF5 file opened read-only and audited (projects.h5guard: nothing outside the file is
+    ever read); ProjectFileError for a missing, unreadable, non-regular, non-HDF5 or refused
+    file. Temporary files of writers of `path` that no longer run are removed first."""
     path = os.fspath(path)
-    if os.path.isdir(path):
-        raise ProjectFileError(f"{path}: is a directory, not a {what}")
-    if not os.path.exists(path):
-        raise ProjectFileError(f"{path}: no such file")
-    if os.path.getsize(path) == 0:
+    st = check_regular(path, what)
+    if st.st_size == 0:
         raise ProjectFileError(f"{path}: the file is empty, not a {what}")
+    remove_stale_temps(path)
     try:
-        return h5py.File(path, "r")
+        f = h5py.File(path, "r")
     except OSError as exc:
         text = str(exc)
         if "truncated" in text:
@@ -70,6 +72,16 @@ def open_h5(path, what: str = "project file") -> h5py.File:
         else:
             why = f"damaged or not an HDF5 file ({text.split('(')[-1].rstrip(')')})"
         raise ProjectFileError(f"{path}: cannot open as a {what}: {why}") from None
+    try:
+        audit(f, path)
+    except ProjectFileError:
+        f.close()
+        raise
+    except (KeyError, OSError, ValueError, TypeError, RuntimeError) as exc:
+        f.close()
+        raise ProjectFileError(f"{path}: damaged {what}: "
+                               f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
+    return f
 
 
 @contextmanager
@@ -168,8 +180,11 @@ _READERS = {1: _read_v1}
 def load_project(path) -> Project:
     """The Project stored in `path` (robot, trajectory specs, result metadata)."""
     path = os.fspath(path)
+    stamp = file_stamp(path)
     with open_file(path) as f:
-        return _READERS[check_format(f, path)](f, path)
+        project = _READERS[check_format(f, path)](f, path)
+    project.stamp = stamp
+    return project
 
 
 def read_result(path, name, fields=None) -> Result:
@@ -216,53 +231,101 @@ def write_structure(f: h5py.File, project: Project) -> None:
         if spec.kind == "samples":
             for k, a in spec.params.items():
                 opts = {"compression": "gzip", "shuffle": True} if a.size else {}
-                g.create_dataset(k, data=a, **opts)
+                create_checked(g, k, a, **opts)
     f.create_group("results", track_order=True)
+
+
+def file_stamp(path):
+    """(inode, size, mtime) of the file at `path` (a link's target), or None if there is none:
+    a file replaced or rewritten by another program gets another stamp."""
+    try:
+        st = os.stat(path)
+        return st.st_ino, st.st_size, st.st_mtime_ns
+    except (OSError, TypeError, ValueError):
+        return None
+
+
+def _same_file(a, b) -> bool:
+    try:
+        return a is not None and os.path.samefile(a, b)
+    except (OSError, TypeError, ValueError):
+        return False
+
+
+def _check_unchanged(path, stamp) -> None:
+    if file_stamp(path) != stamp:
+        raise ProjectFileError(f"{path}: changed on disk by another program since MBMAP read it; "
+                               "not overwritten: the file keeps the other program's version and "
+                               "these changes are not saved (open or run it again)")
 
 
 @contextmanager
 def rewrite(project: Project, path, *, keep=(), source=None):
     """Atomically (re)write the project file `path`: yields the open temporary h5py.File with
-    the structure written and the results `keep` copied (as stored) from `source`. On normal
-    exit the file is closed and replaces `path`; if `source` is `path` and it changed on disk
-    meanwhile, nothing is replaced (ProjectFileError)."""
-    path = os.fspath(path)
+    the structure written and the results `keep` copied (as stored, after checking every
+    chunk) from `source`. On normal exit the file is closed and replaces `path`.
+
+    The guard against lost updates: if `source` is `path` and the file changed on disk since
+    `project` was read from it (project.stamp), or since this call began, nothing is replaced
+    (ProjectFileError saying the other program's version is kept)."""
+    path = resolve_target(path, "project file")
     keep = list(keep)
     src = os.fspath(source) if source is not None else None
     if keep and (src is None or not os.path.exists(src)):
         raise ProjectFileError(f"{path}: cannot keep results {keep}: the project has no file "
                                "to copy them from")
-    same = src is not None and os.path.abspath(src) == os.path.abspath(path)
-    stamp = _stamp(src) if same else None
+    same = _same_file(src, path)
+    if same:
+        read_here = project.stamp is not None and _same_file(project.path, path)
+        stamp = project.stamp if read_here else file_stamp(path)
+        _check_unchanged(path, stamp)
     with atomic_path(path, "project file") as tmp:
         with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
-            write_structure(f, project)
-            if src is not None and os.path.exists(src):
-                s = open_h5(src)
-                try:
-                    check_format(s, src)
-                    res = _member(s, "results", src)
-                    for name in keep:
-                        if name not in res:
-                            raise ProjectFileError(f"{src}: no result named {name!r} to keep")
-                        s.copy(res[name], f["results"], name)
-                    for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
-                        if group in s:
-                            s.copy(s[group], f, group)
-                finally:
-                    s.close()
-            yield f
-        if same and _stamp(src) != stamp:
-            raise ProjectFileError(f"{src}: changed on disk by another program meanwhile; "
-                                   f"not overwritten (the other program's version is kept)")
+            try:
+                write_structure(f, project)
+                if src is not None and os.path.exists(src):
+                    _carry(src, f, keep)
+                yield f
+            except BaseException:
+                _close_quietly(f)
+                raise
+        if same:
+            _check_unchanged(path, stamp)
+    project.stamp = file_stamp(path)
 
 
-def _stamp(path):
+def _carry(src, f, keep) -> None:
+    """Copy the results `keep` and the carried groups of `src` into the open file `f`, each
+    read through first so a damaged chunk is refused, not copied."""
+    s = open_h5(src)
     try:
-        st = os.stat(path)
-        return st.st_ino, st.st_size, st.st_mtime_ns
-    except (OSError, TypeError):
-        return None
+        check_format(s, src)
+        res = _member(s, "results", src)
+        for name in keep:
+            if name not in res:
+                raise ProjectFileError(f"{src}: no result named {name!r} to keep")
+            verify_stored(res[name], f"{src}:/results/{name}")
+            s.copy(res[name], f["results"], name)
+        for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
+            if group in s:
+                verify_stored(s[group], f"{src}:/{group}")
+                s.copy(s[group], f, group)
+    except (KeyError, OSError, ValueError, TypeError, RuntimeError) as exc:
+        if is_write_failure(exc):
+            raise                          # disk full, ...: atomic_path says so
+        raise ProjectFileError(f"{src}: damaged project file: "
+                               f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
+    finally:
+        s.close()
+
+
+def _close_quietly(f: h5py.File) -> None:
+    """Close a file being written after a failure, its open objects first (a full disk makes
+    the final flush fail: that error is the one already being raised)."""
+    try:
+        f.close()
+    except Exception:                      # noqa: BLE001 - the original error is raised
+        pass
 
 
 def save_project(project: Project, path, *, results: dict | None = None) -> None:

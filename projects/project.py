@@ -64,12 +64,15 @@ class ResultInfo:
 @dataclass
 class Project:
     """robot: RobotSpec; trajectories: name -> TrajectorySpec; results: name -> ResultInfo of
-    the results stored in the file at `path` (None until saved or loaded)."""
+    the results stored in the file at `path` (None until saved or loaded); stamp: what the
+    file at `path` was when it was read or written (projects.h5file.file_stamp), so a save
+    can tell that another program changed it since."""
 
     robot: RobotSpec
     trajectories: dict = field(default_factory=dict)
     results: dict = field(default_factory=dict)
     path: str | None = None
+    stamp: tuple | None = field(default=None, compare=False, repr=False)
 
     @classmethod
     def new(cls, robot: RobotSpec) -> "Project":
