@@ -7,7 +7,6 @@ import hashlib
 import os
 from dataclasses import replace
 
-import h5py
 import numpy as np
 
 from mbmap.engine.errors import MBMAPError
@@ -16,7 +15,8 @@ from mbmap.engine.model import Payload
 from mbmap.engine.sizing import payload_capacity
 
 from . import robot_json
-from .h5file import load_project, rewrite
+from .h5file import load_project, open_file, rewrite
+from .h5guard import create_checked
 
 
 def robot_fingerprint(robot) -> str:
@@ -32,7 +32,7 @@ def _store(path, name, datasets: dict, attrs: dict):
             del g[name]
         a = g.create_group(name)
         for key, (value, unit, text) in datasets.items():
-            d = a.create_dataset(key, data=np.asarray(value, dtype=np.float64))
+            d = create_checked(a, key, np.asarray(value, dtype=np.float64))
             d.attrs.update({"unit": unit, "description": text})
         a.attrs.update({"fingerprint": robot_fingerprint(project.robot), **attrs})
 
@@ -78,7 +78,7 @@ def read_analyses(path) -> dict:
     project = load_project(path)
     current = robot_fingerprint(project.robot)
     out = {}
-    with h5py.File(os.fspath(path), "r") as f:
+    with open_file(os.fspath(path)) as f:
         for name, g in f.get("analysis", {}).items():
             attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
             out[name] = (attrs, attrs.get("fingerprint") == current)

@@ -28,6 +28,7 @@ from mbmap.engine.trajectory import from_samples
 
 from .atomic import atomic_path
 from .h5file import check_format, open_file
+from .h5guard import check_finite
 from .h5results import read_info, result_layout
 from .trajectory_spec import TrajectorySpec
 
@@ -200,6 +201,7 @@ def _block(sources, fields, start, stop, where) -> np.ndarray:
         except (OSError, ValueError) as exc:
             raise ProjectFileError(f"{where}/{f}: cannot read samples {start}-{stop - 1}, the file "
                                    f"is damaged ({str(exc).split('(')[0].strip()})") from None
+        check_finite(a, f"{where}/{f}", offset=start)
         parts.append(a.reshape(stop - start, -1))
     return np.concatenate(parts, axis=1) + 0.0
 

@@ -29,14 +29,15 @@ import stat
 import h5py
 import numpy as np
 
-from mbmap.engine.errors import MBMAPError, ProjectFileError
+from mbmap.engine.errors import ProjectFileError
+
+from .memory import size_text as _size
 
 ALLOWED_FILTERS = {h5py.h5z.FILTER_DEFLATE: "gzip", h5py.h5z.FILTER_SHUFFLE: "shuffle",
                    h5py.h5z.FILTER_FLETCHER32: "fletcher32"}
 MAX_RATIO = 1100                 # deflate cannot expand data by more than ~1032 : 1
 SLACK_BYTES = 1 << 20            # small datasets: metadata and fill values
 SHA_ATTR = "data_sha256"
-MEMORY_SHARE = 0.8               # at most this share of the available memory for one array
 
 
 def check_regular(path, what: str = "project file") -> os.stat_result:
@@ -62,36 +63,6 @@ def _kind(mode) -> str:
         if test(mode):
             return name
     return "not a regular file"
-
-
-def available_memory() -> int:
-    """Bytes of memory available to this process now (MemAvailable; the physical memory when
-    that is unknown)."""
-    try:
-        with open("/proc/meminfo", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):
-        return 1 << 34
-
-
-def check_memory(nbytes: float, what: str, error=MBMAPError) -> None:
-    """`error` naming `what` when an array of `nbytes` would not fit in the memory available."""
-    have = available_memory()
-    if nbytes > MEMORY_SHARE * have:
-        raise error(f"{what} needs {_size(nbytes)} of memory; {_size(have)} are available")
-
-
-def _size(n: float) -> str:
-    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
-        if n >= scale:
-            return f"{n / scale:.3g} {unit}"
-    return f"{int(n)} bytes"
 
 
 def data_sha256(data) -> str:
@@ -141,15 +112,15 @@ def audit(f: h5py.File, path) -> None:
 
     def link(name, lk):
         if isinstance(lk, h5py.ExternalLink):
-            bad.append(f"/{name}: an external link to {lk.filename}:{lk.path}")
+            bad.append(f"/{name}: refused: an external link to {lk.filename}:{lk.path}")
         elif isinstance(lk, h5py.SoftLink):
-            bad.append(f"/{name}: a soft link to {lk.path}")
+            bad.append(f"/{name}: refused: a soft link to {lk.path}")
         return bad[0] if bad else None        # stop at the first problem
 
     f.visititems_links(link)
     if bad:
-        raise ProjectFileError(f"{path}: refused: {_safe(bad[0])} (MBMAP project files hold "
-                               "only their own objects)")
+        raise ProjectFileError(f"{path}:{_safe(bad[0])} (MBMAP files hold only their own "
+                               "objects)")
 
     def obj(name, o):
         if isinstance(o, h5py.Dataset):
@@ -161,7 +132,7 @@ def audit(f: h5py.File, path) -> None:
 
     f.visititems(obj)
     if bad:
-        raise ProjectFileError(f"{path}: refused: {_safe(bad[0])}")
+        raise ProjectFileError(f"{path}:{_safe(bad[0])}")
 
 
 def _safe(text: str) -> str:
@@ -170,17 +141,17 @@ def _safe(text: str) -> str:
 
 def _dataset_problem(d: h5py.Dataset) -> str | None:
     if d.is_virtual:
-        return "a virtual dataset (its data would come from other files)"
+        return "refused: a virtual dataset (its data would come from other files)"
     if d.external:
-        return f"external raw storage in {', '.join(str(e[0]) for e in d.external)}"
+        return f"refused: external raw storage in {', '.join(str(e[0]) for e in d.external)}"
     plist = d.id.get_create_plist()
     for k in range(plist.get_nfilters()):
         code = plist.get_filter(k)[0]
         if code not in ALLOWED_FILTERS:
-            return f"filter {code} is not one MBMAP writes (gzip, shuffle, fletcher32)"
+            return f"refused: filter {code} is not one MBMAP writes (gzip, shuffle, fletcher32)"
     kind = d.dtype.kind
     if not (kind in "fiub" or h5py.check_string_dtype(d.dtype)) or d.dtype.names:
-        return f"data type {d.dtype} is not one MBMAP writes"
+        return f"refused: data type {d.dtype} is not one MBMAP writes"
     return _size_problem(d) or _checksum_problem(d)
 
 
@@ -191,14 +162,13 @@ def _size_problem(d: h5py.Dataset) -> str | None:
     stored = d.id.get_storage_size()
     if d.chunks is None:
         if stored < declared:
-            return (f"declares {_size(declared)} but stores {_size(stored)} (damaged or "
-                    "crafted file)")
+            return (f"damaged or crafted: declares {_size(declared)} but stores {_size(stored)}")
         return None
     expected = int(np.prod([-(-n // c) for n, c in zip(d.shape, d.chunks)], dtype=np.float64))
     have = d.id.get_num_chunks()
     if have < expected or declared > MAX_RATIO * stored + SLACK_BYTES:
-        return (f"declares {_size(declared)} in {expected} chunks but stores {have} chunks, "
-                f"{_size(stored)} (damaged or crafted file)")
+        return (f"damaged or crafted: declares {_size(declared)} in {expected} chunks but "
+                f"stores {have} chunks, {_size(stored)}")
     return None
 
 
@@ -209,9 +179,9 @@ def _checksum_problem(d: h5py.Dataset) -> str | None:
     try:
         data = d.asstr()[()] if h5py.check_string_dtype(d.dtype) else d[()]
     except (OSError, ValueError, UnicodeDecodeError) as exc:
-        return f"cannot read the data ({str(exc).split('(')[0].strip()})"
+        return f"damaged: cannot read the data ({str(exc).split('(')[0].strip()})"
     if data_sha256(data) != (want.decode() if isinstance(want, bytes) else str(want)):
-        return "checksum mismatch: the data are damaged"
+        return "damaged: the data do not match their checksum"
     return None
 
 

@@ -14,13 +14,15 @@ import datetime as _dt
 import h5py
 import numpy as np
 
-from mbmap.engine.errors import ProjectFileError
+from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.engine.evaluate import RESULT_FIELDS, Result, joint_units, labels, result_shapes
 from mbmap.engine.model import PRISMATIC, Model
 
 from mbmap.engine.sizing import SizingAccumulator
 
 from . import h5sizing
+from .h5guard import check_finite
+from .memory import check_memory
 from .project import ResultInfo
 from .version import MBMAP_VERSION
 
@@ -114,6 +116,11 @@ def _chunk_rows(n: int, shape: tuple) -> int:
     return max(1, min(rows, MAX_CHUNK_ROWS, n))
 
 
+class NonFiniteResult(MBMAPError):
+    """An evaluation produced NaN or infinity: the message names the quantity, the module or
+    joint and the sample time. Such results are never stored."""
+
+
 class ResultWriter:
     """Creates the datasets of one result in `parent` (the /results group) and fills them
     slice by slice; `finish()` marks the result complete. Shapes are checked on every write.
@@ -160,9 +167,24 @@ class ResultWriter:
             if a.shape != (sl.stop - sl.start, *d.shape[1:]):
                 raise RuntimeError(f"result '{field}': chunk shape {a.shape}, expected "
                                    f"{(sl.stop - sl.start, *d.shape[1:])}")
+            if not np.isfinite(a).all():
+                raise NonFiniteResult(self._non_finite(field, a, arrays.get("time"), sl.start))
             if a.size:
                 d[sl] = a
         h5sizing.gather(self.sizing, arrays)
+
+    def _non_finite(self, field, a, time, start) -> str:
+        """Where the first NaN/infinity of `a` (a chunk of array `field` from sample `start`)
+        is: the quantity, the module (body, joint or cut) of axis 1, the sample time."""
+        idx = np.argwhere(~np.isfinite(a))[0]
+        labels = self.layout[field][1].get("columns")
+        at = f" of {labels[idx[1]]}" if labels is not None and len(idx) > 1 and idx[1] < len(labels) else ""
+        t = f"t = {float(time[idx[0]]):.6g} s" if time is not None and np.isfinite(time[idx[0]]) \
+            else f"sample {start + int(idx[0])}"
+        value = a[tuple(idx)]
+        return (f"the evaluation gave {value} for {field}{at} at {t} "
+                f"({RESULT_FIELDS[field][1]}): the input overflows the computation there; "
+                "nothing was stored")
 
     def finish(self, seconds: float = 0.0) -> ResultInfo:
         h5sizing.write(self.group, self.sizing)
@@ -227,10 +249,12 @@ def read_group(group: h5py.Group, where: str, fields=None) -> Result:
         if d.shape[:1] != (info.n_samples,):
             raise ProjectFileError(f"{where}/{field}: {d.shape[0] if d.shape else 0} samples, "
                                    f"expected {info.n_samples} (damaged file)")
+        check_memory(d.size * 8.0, f"{where}/{field} ({d.shape})", ProjectFileError)
         try:
             arrays[field] = d[()]
         except (OSError, ValueError) as exc:
             raise ProjectFileError(f"{where}/{field}: cannot read the data, the file is damaged "
                                    f"({str(exc).split('(')[0].strip()})") from None
+        check_finite(arrays[field], f"{where}/{field}", arrays.get("time"))
     labs = {key: _texts(_attr(group, f"labels_{key}", where)) for key in _LABEL_KEYS}
     return Result(arrays, _texts(_attr(group, "joint_units", where)), labs)

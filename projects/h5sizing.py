@@ -10,6 +10,8 @@ import numpy as np
 from mbmap.engine.errors import MBMAPError
 from mbmap.engine.sizing import SizingAccumulator
 
+from .h5guard import check_finite, create_checked
+
 FIGURES = {
     "peak_effort": ("joint effort", "largest |effort| of each actuator [N m or N]"),
     "rms_effort": ("joint effort", "RMS effort of each actuator [N m or N]"),
@@ -44,12 +46,17 @@ def write(group: h5py.Group, acc: SizingAccumulator) -> None:
         for name, desc in ((key, text), (key + "_time", "sample time of " + text.split(" [")[0])):
             if name not in figures:
                 continue
-            d = g.create_dataset(name, data=np.asarray(figures[name], dtype=np.float64))
+            d = create_checked(g, name, np.asarray(figures[name], dtype=np.float64))
             d.attrs.update({"unit": "s" if name.endswith("_time") else unit, "description": desc})
 
 
 def read(group: h5py.Group) -> dict | None:
-    """name -> array of the stored figures, or None if the result has none."""
+    """name -> array of the stored figures, or None if the result has none (their checksums
+    were verified when the file was opened; NaN or infinity is refused as damage)."""
     if "sizing" not in group:
         return None
-    return {k: np.asarray(v[()]) for k, v in group["sizing"].items()}
+    out = {}
+    for k, v in group["sizing"].items():
+        out[k] = np.asarray(v[()])
+        check_finite(out[k], f"{group.file.filename}:{v.name}")
+    return out

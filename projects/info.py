@@ -50,10 +50,9 @@ def _joint_lines(project: Project):
 
 def _sizing_lines(path, name) -> list[str]:
     """Peak and RMS effort, peak power and energy per actuator of a stored result."""
-    import h5py
-
     from . import h5sizing
-    with h5py.File(path, "r") as f:
+    from .h5file import open_file
+    with open_file(path) as f:
         group = f["results"][name]
         fig = h5sizing.read(group)
         joints = [x.decode() if isinstance(x, bytes) else str(x)

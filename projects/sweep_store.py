@@ -30,6 +30,7 @@ from mbmap.engine.errors import ProjectFileError
 
 from . import robot_json
 from .h5file import check_format, load_project, open_file, rewrite
+from .h5guard import create_checked
 from .h5results import write_result
 from .sweep_spec import FIGURES, SweepDefinition, parse
 
@@ -128,18 +129,18 @@ def write_sweep(f: h5py.File, defn: SweepDefinition, records: dict, *, complete:
         figures[i] = [r["figures"].get(k, np.nan) for k in defn.figures]
         peak[i, :len(r["peak_effort"])] = r["peak_effort"]
     opts = {"compression": "gzip", "shuffle": True} if n > 256 else {}
-    g.create_dataset("evaluated", data=evaluated, **opts)
+    create_checked(g, "evaluated", evaluated, **opts)
     for key, arr in (("status", status), ("reason", reason), ("sequence", labels)):
-        g.create_dataset(key, data=arr.astype(object), dtype=_STR, **opts)
-    d = g.create_dataset("parameters", data=values, **opts)
+        create_checked(g, key, arr.astype(object), dtype=_STR, **opts)
+    d = create_checked(g, "parameters", values, **opts)
     d.attrs.update({"columns": np.array([t.text for t in defn.targets], dtype=object).astype(_STR),
                     "units": np.array(_units(defn), dtype=object).astype(_STR)})
-    d = g.create_dataset("figures", data=figures, **opts)
+    d = create_checked(g, "figures", figures, **opts)
     d.attrs.update({k: np.array(v, dtype=object).astype(_STR) for k, v in (
         ("columns", defn.figures), ("units", [FIGURES[k][0] for k in defn.figures]),
         ("better", [FIGURES[k][2] for k in defn.figures]))})
-    g.create_dataset("peak_effort", data=peak, **opts).attrs["unit"] = "N m or N"
-    g.create_dataset("seconds", data=seconds, **opts).attrs["unit"] = "s"
+    create_checked(g, "peak_effort", peak, **opts).attrs["unit"] = "N m or N"
+    create_checked(g, "seconds", seconds, **opts).attrs["unit"] = "s"
     g.attrs.update({"definition": defn.text, "sha256": defn.sha256, "n_candidates": n,
                     "n_evaluated": int(evaluated.sum()), "complete": int(complete),
                     "elapsed_seconds": float(elapsed), "rank_by": defn.rank_by,

@@ -13,7 +13,10 @@ Kinds and their `params` (SI: rad or m per active joint, s, Hz; "(n,)" = one per
     samples      t (N,), q (N, n), qd (N, n) (optional), qdd (N, n) (optional)
 
 Every kind but "samples" needs exactly one of `rate` [Hz] and `n_samples`; "samples" takes
-neither. Parameters of "samples" are stored as read-only float64 arrays (datasets in the
+neither. Before a trajectory is generated its size is checked against the memory available
+and its end points against the joint limits; once generated, every sample must be finite and
+within the magnitudes of `MOTION_BOUNDS` (beyond them the dynamics overflow), and the time
+step at least `MIN_STEP` (TrajectoryError naming the quantity, the joint and the time). Parameters of "samples" are stored as read-only float64 arrays (datasets in the
 project file); all others as JSON-able lists and floats.
 """
 from __future__ import annotations
@@ -29,6 +32,8 @@ from mbmap.engine.errors import TrajectoryError
 from mbmap.engine.evaluate import joint_units
 from mbmap.engine.model import Model
 
+from .memory import check_memory
+
 KINDS = {
     "quintic": (("q0", "q1", "duration"), ()),
     "trapezoidal": (("q0", "q1", "v_max", "a_max"), ()),
@@ -39,6 +44,12 @@ KINDS = {
 _GENERATORS = {"quintic": tr.quintic, "trapezoidal": tr.trapezoidal, "spline": tr.spline,
                "sinusoid": tr.sinusoid}
 _SCALARS = {"duration"}                 # params that must be a single number
+# largest |value| accepted per quantity (rad or m, per s, per s^2): far beyond any machine,
+# well below where squares and products of them overflow in the dynamics
+MOTION_BOUNDS = {"q": 1e6, "qd": 1e6, "qdd": 1e9}
+MIN_STEP = 1e-9                         # s: the smallest time step between samples
+COARSE_SAMPLES = 2001                   # samples of the quick limit check before generating
+GENERATION_FACTOR = 2.7                 # peak memory of generating, in units of t, q, qd, qdd
 
 
 def _jsonable(value, where):
@@ -166,17 +177,82 @@ class TrajectorySpec:
             raise TrajectoryError(f"the {self.kind} trajectory moves "
                                   f"{self.n_joints} joint(s) but the robot has {na} active joint(s) "
                                   f"({', '.join(model.active_names)})")
+        self._check_before(model, name)
         if self.kind == "samples":
             traj = tr.from_samples(**self.params, name=name)
         else:
             sampling = {"rate": self.rate} if self.rate is not None else {"n_samples": self.n_samples}
             traj = _GENERATORS[self.kind](**self.params, **sampling, name=name)
+        check_motion(traj, list(model.active_names))
+        self._check_limits(traj, model)
+        return traj
+
+    def estimated_samples(self) -> float:
+        """How many samples generate() makes (an upper bound for trapezoidal moves)."""
+        p = self.params
+        if self.kind == "samples":
+            return float(len(p["t"]))
+        if self.n_samples is not None:
+            return float(self.n_samples)
+        if self.kind == "spline":
+            duration = float(np.ptp(p["times"])) if np.size(p["times"]) else 0.0
+        elif self.kind == "trapezoidal":
+            dist = np.abs(np.subtract(p["q1"], p["q0"]))
+            v, a = np.broadcast_to(p["v_max"], dist.shape), np.broadcast_to(p["a_max"], dist.shape)
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                duration = float(np.max(dist / v + v / a, initial=0.0))
+        else:
+            duration = float(p["duration"])
+        return duration * self.rate + 1.0
+
+    def _check_before(self, model: Model, name: str) -> None:
+        """Size against the memory available, end points against the joint limits: both
+        before anything is generated."""
+        label = f"trajectory {name!r}" if name else f"the {self.kind} trajectory"
+        n = self.estimated_samples()
+        if not math.isfinite(n) or n > tr._MAX_SAMPLES:
+            raise TrajectoryError(f"{label}: {n:.4g} samples asked for, more than "
+                                  f"{tr._MAX_SAMPLES:.0e} (lower the rate or the duration)")
+        need = n * 8.0 * (1 + 3 * model.n_active) * GENERATION_FACTOR
+        check_memory(need, f"{label} ({n:.4g} samples of {model.n_active} joints)", TrajectoryError)
+        if self.kind in ("quintic", "trapezoidal"):          # monotonic between the ends
+            lo, up = model.coord_lower[:model.n_active], model.coord_upper[:model.n_active]
+            ends = np.array([np.broadcast_to(np.asarray(self.params[k], float), lo.shape)
+                             for k in ("q0", "q1")])
+            if np.any(ends > up + 1e-9 * np.abs(up)) or np.any(ends < lo - 1e-9 * np.abs(lo)):
+                # a coarse copy finds where the move leaves its limits, without generating it
+                coarse = _GENERATORS[self.kind](**self.params, n_samples=COARSE_SAMPLES)
+                self._check_limits(coarse, model)
+
+    @staticmethod
+    def _check_limits(traj, model: Model) -> None:
+        na = model.n_active
         big = np.finfo(float).max           # check_limits wants finite limits: inf -> huge
         lower = np.where(np.isfinite(model.coord_lower[:na]), model.coord_lower[:na], -big)
         upper = np.where(np.isfinite(model.coord_upper[:na]), model.coord_upper[:na], big)
         tr.check_limits(traj, lower=lower, upper=upper, joint_names=list(model.active_names),
                         joint_units=joint_units(model))
-        return traj
+
+
+def check_motion(traj: tr.Trajectory, joint_names: list) -> None:
+    """TrajectoryError unless every sample of `traj` is finite and within MOTION_BOUNDS and
+    every time step is at least MIN_STEP; names the quantity, the joint and the time."""
+    t = traj.t
+    if t.size > 1:
+        dt = np.diff(t)
+        if not dt.min() >= MIN_STEP:
+            i = int(np.argmin(dt))
+            raise TrajectoryError(f"time step {dt[i]:.3g} s after t = {t[i]:.9g} s is below "
+                                  f"{MIN_STEP:g} s: the derivatives would overflow")
+    for key, bound in MOTION_BOUNDS.items():
+        a = getattr(traj, key)
+        with np.errstate(invalid="ignore"):
+            bad = ~(np.abs(a) <= bound)
+        if bad.any():
+            i, j = np.argwhere(bad)[0]
+            raise TrajectoryError(f"{key} of joint {joint_names[j] if j < len(joint_names) else j + 1} "
+                                  f"is {a[i, j]:.6g} at t = {t[i]:.6g} s: beyond ±{bound:g} "
+                                  "(non-finite or overflowing input)")
 
 
 DEFAULT_DURATION = 2.0      # s

@@ -386,7 +386,7 @@ def test_a_damaged_table_is_refused_with_its_path(t3_fresh, serial_table):
     with h5py.File(t3_fresh, "r+") as f:
         g = f["sweeps/forearm"]
         figures = g["figures"][()]
-        attrs = dict(g["figures"].attrs)
+        attrs = {k: v for k, v in g["figures"].attrs.items() if k != "data_sha256"}
         del g["figures"]
         g.create_dataset("figures", data=figures[:-3]).attrs.update(attrs)
     with pytest.raises(ProjectFileError, match=r"sweeps/forearm: damaged sweep table \(figures do not"):
