@@ -144,7 +144,8 @@ def save(robot, trajectories: dict, source, path: str, results: dict) -> object:
     exactly these inputs. Returns the saved Project."""
     project = Project(robot, dict(trajectories),
                       dict(source.results) if source is not None else {},
-                      source.path if source is not None else None)
+                      source.path if source is not None else None,
+                      source.stamp if source is not None else None)   # the lost-update guard
     project.results = {n: info for n, info in project.results.items() if n in trajectories}
     h5file.save_project(project, path, results=dict(results))
     return project

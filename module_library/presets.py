@@ -47,7 +47,9 @@ def load_preset(path, module_type: str | None = None) -> tuple[str, dict]:
     except OSError as exc:
         raise ProjectFileError(f"{path}: cannot read the preset ({exc.strerror or exc})") from None
     except (ValueError, UnicodeDecodeError) as exc:
-        raise ProjectFileError(f"{path}: not a valid JSON preset ({exc})") from None
+        raise ProjectFileError(f"{path}: not a valid JSON preset ({' '.join(str(exc).split()[:12])})") from None
+    except RecursionError:
+        raise ProjectFileError(f"{path}: not a valid JSON preset (nested too deeply)") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise ProjectFileError(f"{path}: not an MBMAP module preset (format '{FORMAT}' expected)")
     if doc.get("version") != VERSION:

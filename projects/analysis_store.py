@@ -17,6 +17,9 @@ from mbmap.engine.sizing import payload_capacity
 from . import robot_json
 from .h5file import load_project, open_file, rewrite
 from .h5guard import create_checked
+from .memory import check_memory
+
+REACH_BYTES = 100               # per pose and body or joint (measured: 665 bytes a pose, T3-776)
 
 
 def robot_fingerprint(robot) -> str:
@@ -24,8 +27,9 @@ def robot_fingerprint(robot) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def _store(path, name, datasets: dict, attrs: dict):
-    project = load_project(path)
+def _store(project, path, name, datasets: dict, attrs: dict):
+    """Rewrite the project file with analysis `name`; `project` as loaded when the analysis
+    began (a change to the file since is not overwritten)."""
     with rewrite(project, path, keep=list(project.results), source=path) as f:
         g = f.require_group("analysis")
         if name in g:
@@ -40,8 +44,11 @@ def _store(path, name, datasets: dict, attrs: dict):
 def store_reach_map(path, n_samples: int = 20000, seed: int = 0) -> dict:
     """Sample the robot's reach over its joint ranges and store it as analysis 'reach_map'."""
     project = load_project(path)
-    ws = workspace_map(project.robot.build(), n_samples, seed=seed)
-    _store(path, "reach_map", {
+    model = project.robot.build()
+    check_memory(float(n_samples) * REACH_BYTES * (model.n_bodies + model.n_active),
+                 f"--reach: a reach map of {n_samples:,} poses")
+    ws = workspace_map(model, n_samples, seed=seed)
+    _store(project, path, "reach_map", {
         "q": (ws["q"], "rad or m", "active joint positions sampled over the joint ranges"),
         "points": (ws["points"], "m", "tool point in the world frame"),
         "manipulability": (ws["manipulability"], "m^3", "translational manipulability"),
@@ -65,7 +72,7 @@ def store_payload_capacity(path, effort_limits, trajectory: str = "default") -> 
     unit = replace(robot, payload=Payload(mass=1.0, com=robot.payload.com)).build()
     traj = project.trajectories[trajectory].generate(model, trajectory)
     cap = payload_capacity(model, unit, traj.q, limits)
-    _store(path, "payload_capacity", {
+    _store(project, path, "payload_capacity", {
         "per_pose": (cap["per_pose"], "kg", "capacity at each pose of the trajectory"),
         "effort_limits": (limits, "N m or N", "joint-side effort limits")},
         {"mass": cap["mass"], "limiting_joint": cap["joint"], "limiting_time": float(traj.t[cap["pose"]]),

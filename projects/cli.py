@@ -20,6 +20,8 @@ import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
+from .safe_text import printable
+
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 
@@ -148,7 +150,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def _out(args, text: str) -> None:
     if not getattr(args, "quiet", False):
-        print(text)
+        print(printable(text))
 
 
 # ---------------------------------------------------------------- commands
@@ -215,7 +217,7 @@ def _cmd_run(args) -> int:
 def _cmd_info(args) -> int:
     from .info import describe
     text, problem = describe(args.project)
-    print(text)
+    print(printable(text))
     if problem:
         raise problem
     return EXIT_OK
@@ -291,8 +293,8 @@ def _cmd_import_csv(args) -> int:
         raise type(exc)(f"{args.csv}: {exc}") from None
     project.add_trajectory(name, spec)
     save_project(project, args.project)
-    print(f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
-          f"{traj.duration:g} s)")
+    print(printable(f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} "
+                    f"samples, {traj.duration:g} s)"))
     return EXIT_OK
 
 
@@ -326,7 +328,7 @@ def _cmd_compare(args) -> int:
     if args.duration is not None and not args.duration > 0:
         raise MBMAPError(f"--duration must be > 0 s, got {args.duration}")
     rows = compare.compare(candidates, task)
-    print(compare.table(rows))
+    print(printable(compare.table(rows)))
     if args.csv:
         compare.write_csv(rows, args.csv)
     return EXIT_OK
@@ -371,8 +373,8 @@ def _cmd_sweep(args) -> int:
     if args.list:
         for name in sweep_names(args.project):
             tab = read_sweep(args.project, name)
-            print(f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
-                  f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
+            print(printable(f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
+                            f"{'' if tab.complete else ' (incomplete: run again to resume)'}"))
         return EXIT_OK
     if args.export_definition:
         tab = read_sweep(args.project, args.name)
@@ -415,7 +417,8 @@ def _cmd_sweep(args) -> int:
     for k, (index, value) in enumerate(s.best, start=1):
         _out(args, f"  best {k}: candidate {index} ({value:.4g})")
     for e in s.errors:
-        print(f"mbmap sweep: warning: a task failed, its candidates stay to do: {e}", file=sys.stderr)
+        print(printable(f"mbmap sweep: warning: a task failed, its candidates stay to do: {e}",
+                        newlines=False), file=sys.stderr)
     if not s.complete:
         print(f"mbmap sweep: {s.n_candidates - s.n_evaluated} candidates still to do; run "
               "again to resume", file=sys.stderr)
@@ -441,7 +444,7 @@ def _cmd_gui(args) -> int:
 
 # ---------------------------------------------------------------- entry point
 def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split()) or type(exc).__name__
+    return printable(" ".join(str(exc).split()), newlines=False) or type(exc).__name__
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):

@@ -27,7 +27,7 @@ import numpy as np
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.engine.evaluate import Result
 
-from . import robot_json
+from . import json_text, robot_json
 from .atomic import (atomic_path, describe_os_error, is_write_failure, remove_stale_temps,
                      resolve_target)
 from .h5guard import audit, check_regular, create_checked, verify_stored
@@ -145,10 +145,7 @@ def _read_trajectory(g, where) -> TrajectorySpec:
         raise ProjectFileError(f"{where}: missing attribute 'spec'")
     if g.attrs.get("sha256") != _sha(text):
         raise ProjectFileError(f"{where}: checksum mismatch: the trajectory spec is damaged")
-    try:
-        d = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ProjectFileError(f"{where}: spec is not valid JSON ({exc.msg})") from None
+    d = json_text.loads(text, f"{where}: spec")
     if not isinstance(d, dict) or set(d) - _SPEC_KEYS:
         raise ProjectFileError(f"{where}: spec has unknown keys {sorted(set(d) - _SPEC_KEYS)}"
                                if isinstance(d, dict) else f"{where}: spec is not a JSON object")
@@ -183,8 +180,19 @@ def load_project(path) -> Project:
     stamp = file_stamp(path)
     with open_file(path) as f:
         project = _READERS[check_format(f, path)](f, path)
-    project.stamp = stamp
+    project.stamp = (stamp, content_signature(project))
     return project
+
+
+def content_signature(project: Project) -> str:
+    """sha256 of what a save of `project` replaces: the robot, the trajectories and the
+    stored results (by name, fingerprint and time). Analyses and sweeps are not in it: every
+    save carries them over from the file as it is then."""
+    results = sorted((n, i.fingerprint, i.created, i.n_samples) for n, i in project.results.items())
+    text = json.dumps([robot_json.canonical(robot_json.to_dict(project.robot, full=True)),
+                       [(n, s.canonical()) for n, s in project.trajectories.items()], results],
+                      sort_keys=True, default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def read_result(path, name, fields=None) -> Result:
@@ -253,10 +261,21 @@ def _same_file(a, b) -> bool:
 
 
 def _check_unchanged(path, stamp) -> None:
-    if file_stamp(path) != stamp:
-        raise ProjectFileError(f"{path}: changed on disk by another program since MBMAP read it; "
-                               "not overwritten: the file keeps the other program's version and "
-                               "these changes are not saved (open or run it again)")
+    """ProjectFileError unless the file at `path` is as `stamp` (file stamp, content
+    signature or None) says it was read: the same file, or one whose robot, trajectories and
+    results are the same (another program added an analysis or a sweep, which a save keeps)."""
+    seen, signature = stamp
+    if file_stamp(path) == seen:
+        return
+    if signature is not None:
+        try:
+            if content_signature(load_project(path)) == signature:
+                return
+        except MBMAPError:
+            pass
+    raise ProjectFileError(f"{path}: changed on disk by another program since MBMAP read it; "
+                           "not overwritten: the file keeps the other program's version and "
+                           "these changes are not saved (open or run it again)")
 
 
 @contextmanager
@@ -277,7 +296,7 @@ def rewrite(project: Project, path, *, keep=(), source=None):
     same = _same_file(src, path)
     if same:
         read_here = project.stamp is not None and _same_file(project.path, path)
-        stamp = project.stamp if read_here else file_stamp(path)
+        stamp = project.stamp if read_here else (file_stamp(path), None)
         _check_unchanged(path, stamp)
     with atomic_path(path, "project file") as tmp:
         with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
@@ -291,7 +310,7 @@ def rewrite(project: Project, path, *, keep=(), source=None):
                 raise
         if same:
             _check_unchanged(path, stamp)
-    project.stamp = file_stamp(path)
+    project.stamp = (file_stamp(path), None)
 
 
 def _carry(src, f, keep) -> None:
@@ -350,6 +369,7 @@ def save_project(project: Project, path, *, results: dict | None = None) -> None
                                        fingerprint=project.fingerprint(name))
     project.results = {**{n: project.results[n] for n in keep}, **infos}
     project.path = path
+    project.stamp = (file_stamp(path), content_signature(project))
 
 
 def export_results(project_path, out, names=None) -> list:

@@ -32,6 +32,7 @@ import numpy as np
 from mbmap.engine.errors import ProjectFileError
 
 from .memory import size_text as _size
+from .safe_text import printable
 
 ALLOWED_FILTERS = {h5py.h5z.FILTER_DEFLATE: "gzip", h5py.h5z.FILTER_SHUFFLE: "shuffle",
                    h5py.h5z.FILTER_FLETCHER32: "fletcher32"}
@@ -119,7 +120,7 @@ def audit(f: h5py.File, path) -> None:
 
     f.visititems_links(link)
     if bad:
-        raise ProjectFileError(f"{path}:{_safe(bad[0])} (MBMAP files hold only their own "
+        raise ProjectFileError(f"{path}:{printable(bad[0], newlines=False)} (MBMAP files hold only their own "
                                "objects)")
 
     def obj(name, o):
@@ -132,11 +133,7 @@ def audit(f: h5py.File, path) -> None:
 
     f.visititems(obj)
     if bad:
-        raise ProjectFileError(f"{path}:{_safe(bad[0])}")
-
-
-def _safe(text: str) -> str:
-    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+        raise ProjectFileError(f"{path}:{printable(bad[0], newlines=False)}")
 
 
 def _dataset_problem(d: h5py.Dataset) -> str | None:

@@ -22,6 +22,8 @@ from mbmap.engine.model import Actuator, Payload, Placement
 from mbmap.module_library.registry import lookup
 from mbmap.module_library.robot import ModuleSpec, RobotSpec
 
+from . import json_text
+
 FORMAT = "mbmap-robot"
 VERSION = 1
 UNITS = "SI"
@@ -149,9 +151,13 @@ class _Reader:
     def number(self, x, key) -> float:
         if isinstance(x, bool) or not isinstance(x, (int, float)):
             self.fail(key, f"expected a number, got {_kind(x)}")
-        if not math.isfinite(x):
-            self.fail(key, f"expected a finite number, got {x}")
-        return float(x)
+        try:
+            v = float(x)
+        except OverflowError:
+            v = math.inf
+        if not math.isfinite(v):
+            self.fail(key, f"expected a finite number, got {x if isinstance(x, float) else 'an integer too large'}")
+        return v
 
     def vec(self, x, key, n=3) -> tuple:
         if not isinstance(x, list) or len(x) != n:
@@ -169,7 +175,13 @@ def _kind(x) -> str:
         return f"a list of {len(x)}"
     if isinstance(x, dict):
         return "an object"
-    return "null" if x is None else f"{type(x).__name__} {json.dumps(x) if isinstance(x, str) else x}"
+    if x is None:
+        return "null"
+    try:
+        text = json.dumps(x) if isinstance(x, str) else str(x)
+    except ValueError:                     # an integer of more digits than str() converts
+        text = "(too many digits)"
+    return f"{type(x).__name__} {text if len(text) <= 40 else text[:30] + '...'}"
 
 
 def _migrate(d: dict, r: _Reader) -> dict:
@@ -277,14 +289,7 @@ def _actuators(r: _Reader, acts):
 
 def loads(text: str, source: str = "robot description") -> RobotSpec:
     """RobotSpec from JSON text; a syntax error names the line and column."""
-    try:
-        d = json.loads(text, parse_constant=float)
-    except json.JSONDecodeError as exc:
-        raise ProjectFileError(f"{source}: not valid JSON: {exc.msg} at line {exc.lineno}, "
-                               f"column {exc.colno}") from None
-    except RecursionError:
-        raise ProjectFileError(f"{source}: not valid JSON: nested too deeply") from None
-    return from_dict(d, source)
+    return from_dict(json_text.loads(text, source, parse_constant=float), source)
 
 
 def load(path) -> RobotSpec:

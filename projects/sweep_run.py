@@ -16,6 +16,7 @@ from __future__ import annotations
 import logging
 import os
 import time
+import warnings
 from dataclasses import dataclass, field
 
 from .h5file import load_project, open_file
@@ -137,19 +138,36 @@ def _dask(client, defn, batches):
 
 
 def _client(scheduler, workers):
+    """(Client, LocalCluster or None). A local cluster listens on 127.0.0.1 only, over TLS with
+    credentials made for this run (Security.temporary()): a process without them cannot
+    connect, let alone submit work. It starts no dashboard; its scheduler's plain HTTP
+    endpoints (health, metrics) listen on a random local port, not 8787. A remote scheduler is
+    reached with the Dask configuration's security settings (docs/sweeps.md)."""
     try:
         from dask.distributed import Client, LocalCluster
+        from distributed.security import Security
     except ImportError:
         raise SweepError("sweeps run on Dask, which is not installed: "
                          "python3 -m pip install 'dask[distributed]'") from None
     if scheduler:
+        if str(scheduler).startswith(("tcp://", "ws://")) or "://" not in str(scheduler):
+            warnings.warn(f"the Dask scheduler at {scheduler} is reached without TLS: anyone who "
+                          "can reach it can run code on its workers (docs/sweeps.md: securing a "
+                          "remote scheduler)", RuntimeWarning, stacklevel=3)
         try:
             return Client(scheduler, timeout="10s"), None
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:
             raise SweepError(f"cannot reach the Dask scheduler at {scheduler} ({exc})") from None
+    try:
+        security = Security.temporary()
+    except ImportError:
+        raise SweepError("a local sweep cluster needs the 'cryptography' package for its TLS "
+                         "credentials: python3 -m pip install cryptography") from None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
-    return Client(cluster), cluster
+                           host="127.0.0.1", protocol="tls://", security=security,
+                           dashboard_address=None, silence_logs=logging.ERROR,
+                           scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
+    return Client(cluster, security=security), cluster
 
 
 def rank(defn: SweepDefinition, records: dict) -> list:

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -36,13 +37,15 @@ from mbmap.engine.errors import MBMAPError
 from mbmap.module_library.registry import lookup
 from mbmap.module_library.robot import RobotSpec
 
-from . import robot_json
+from . import json_text, robot_json
 from .atomic import atomic_path
 from .project import check_name
-from .sweep_targets import SweepError, Target, count, fail, number
+from .memory import check_memory
+from .sweep_targets import MAX_COUNT, SweepError, Target, count, fail, number
 from .trajectory_spec import KINDS, TrajectorySpec
 
 FORMAT, VERSION = "mbmap-sweep", 1
+MAX_REACH_SAMPLES = 10**6        # poses of one candidate's reach estimate
 _KEYS = {"format", "version", "name", "robot", "sequences", "grid", "samples", "task", "figures",
          "effort_limits", "speed_limits", "rank_by", "keep_best", "batch_size", "reach_samples"}
 _SAMPLE_KEYS = {"method", "count", "seed", "bounds"}
@@ -144,6 +147,12 @@ class SweepDefinition:
         self.tasks = self._parse_task(data.get("task"), project_trajectories or {})
         self._parse_figures(data)
         self.n_candidates = len(self.sequences) * self.n_grid * max(len(self.samples), 1)
+        if self.n_candidates > MAX_COUNT:
+            fail(source, "grid/samples/sequences", f"{self.n_candidates:,} candidates is more "
+                 f"than this MBMAP handles ({MAX_COUNT:,})")
+        columns = len(self.targets) + len(self.figures) + 16      # table columns and records
+        check_memory(self.n_candidates * columns * 8.0 * 4, f"{source}: the table of "
+                     f"{self.n_candidates:,} candidates", SweepError)
         canonical = dict(data, format=FORMAT, version=VERSION, name=self.name,
                          robot=robot_json.to_dict(self.base, full=True), task=self._task_json())
         try:
@@ -188,7 +197,10 @@ class SweepDefinition:
             else:
                 fail(self.source, key, "expected a non-empty list of values or a range object")
             self.grid.append((Target.parse(text, self.source), values))
-        self.n_grid = int(np.prod([len(v) for _, v in self.grid])) if self.grid else 1
+        self.n_grid = math.prod(len(v) for _, v in self.grid)
+        if self.n_grid > MAX_COUNT:
+            fail(self.source, "grid", f"{self.n_grid:,} grid points is more than this MBMAP "
+                 f"handles ({MAX_COUNT:,})")
 
     def _parse_samples(self, spec):
         self.sample_targets, self.samples = [], np.zeros((0, 0))
@@ -322,7 +334,8 @@ class SweepDefinition:
             fail(self.source, "rank_by", f"{self.rank_by!r} is not among the figures computed")
         self.keep_best = count(data.get("keep_best", 5), self.source, "keep_best", 0)
         self.batch_size = count(data.get("batch_size", 20), self.source, "batch_size")
-        self.reach_samples = count(data.get("reach_samples", 500), self.source, "reach_samples")
+        self.reach_samples = count(data.get("reach_samples", 500), self.source, "reach_samples",
+                                   highest=MAX_REACH_SAMPLES)
         for key in ("effort_limits", "speed_limits"):
             v = data.get(key)
             if v is not None:
@@ -410,11 +423,11 @@ def parse(text_or_dict, base: RobotSpec, project_trajectories=None,
           source: str = "sweep definition") -> SweepDefinition:
     """A SweepDefinition from JSON text or an already parsed dict."""
     if isinstance(text_or_dict, str):
-        try:
-            text_or_dict = json.loads(text_or_dict)
-        except json.JSONDecodeError as exc:
-            raise SweepError(f"{source}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
-    return SweepDefinition(text_or_dict, base, project_trajectories, source)
+        text_or_dict = json_text.loads(text_or_dict, source, SweepError)
+    try:
+        return SweepDefinition(text_or_dict, base, project_trajectories, source)
+    except RecursionError:
+        raise SweepError(f"{source}: nested too deeply") from None
 
 
 def write_definition(text: str, path) -> None:

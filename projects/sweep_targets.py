@@ -32,16 +32,37 @@ def fail(source, key, msg):
     raise SweepError(f"{source}: {key}: {msg}")
 
 
+MAX_COUNT = 10**7         # candidates of a sweep, values of a range, samples of an estimate
+
+
+def _short(x) -> str:
+    text = repr(x)
+    return text if len(text) <= 40 else f"{text[:30]}... ({len(text)} characters)"
+
+
 def number(x, source, key) -> float:
-    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-        fail(source, key, f"expected a finite number, got {x!r}")
-    return float(x)
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        fail(source, key, f"expected a finite number, got {_short(x)}")
+    try:
+        v = float(x)
+    except OverflowError:
+        v = math.inf
+    if not math.isfinite(v):
+        fail(source, key, f"expected a finite number, got {_short(x)}")
+    return v
 
 
-def count(x, source, key, lowest=1) -> int:
+def count(x, source, key, lowest=1, highest=MAX_COUNT) -> int:
     if isinstance(x, bool) or not isinstance(x, int) or x < lowest:
-        fail(source, key, f"expected a whole number >= {lowest}, got {x!r}")
+        fail(source, key, f"expected a whole number >= {lowest}, got {_short(x)}")
+    if x > highest:
+        fail(source, key, f"{_short(x)} is more than this MBMAP handles ({highest:,})")
     return x
+
+
+def _digits(text: str) -> bool:
+    """ASCII digits only ('²' and other Unicode digits are not module numbers)."""
+    return text.isascii() and text.isdigit()
 
 
 @dataclass(frozen=True)
@@ -65,14 +86,14 @@ class Target:
             if name not in ("mass", "com_x", "com_y", "com_z"):
                 fail(source, f"parameter {text!r}", "payload fields are mass, com_x, com_y, com_z")
             return cls(text, "payload", name)
-        if head == "actuators" or (head.startswith("actuator") and head[8:].isdigit()):
+        if head == "actuators" or (head.startswith("actuator") and _digits(head[8:])):
             if name not in tuple(ACTUATOR_UNITS):
                 fail(source, f"parameter {text!r}", f"actuator fields are {', '.join(tuple(ACTUATOR_UNITS))}")
             j = None if head == "actuators" else int(head[8:]) - 1
             if j is not None and j < 0:
                 fail(source, f"parameter {text!r}", "active joints are counted from 1")
             return cls(text, "actuator", name, index=j)
-        if head.isdigit():
+        if _digits(head):
             if int(head) < 1:
                 fail(source, f"parameter {text!r}", "modules are counted from 1")
             return cls(text, "module", name, index=int(head) - 1)

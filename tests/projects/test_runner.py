@@ -85,9 +85,10 @@ def test_file_changed_during_the_run_is_not_clobbered(t3_file, monkeypatch):
     original = h5results.ResultWriter.write
 
     def write(self, sl, arrays):                    # another program saves meanwhile
-        if sl.start == 0:
-            with open(t3_file, "ab") as fh:
-                fh.write(b"\0")
+        if sl.start == 0 and self.group.file.filename != str(t3_file):
+            other = h5file.load_project(t3_file)
+            other.add_trajectory("theirs", other.trajectories["default"])
+            h5file.save_project(other, t3_file)
         return original(self, sl, arrays)
     monkeypatch.setattr(h5results.ResultWriter, "write", write)
     with pytest.raises(ProjectFileError, match="changed on disk by another program"):
