@@ -47,11 +47,21 @@ def describe_os_error(exc: BaseException) -> str:
 
 def is_write_failure(exc: BaseException) -> bool:
     """True for an OSError of a failing write (disk full, quota, read-only file system, I/O)."""
-    if not isinstance(exc, OSError):
+    if not isinstance(exc, (OSError, RuntimeError)):
         return False
     text = str(exc)
     return getattr(exc, "errno", None) in (errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EIO) \
         or "errno = 28" in text or "No space left" in text or "errno = 5," in text
+
+
+def as_os_error(exc: BaseException) -> BaseException:
+    """An HDF5 error that reports a failed write in its text (h5py raises RuntimeError or
+    OSError with "errno = 28" inside) as an OSError with that errno; other errors unchanged."""
+    if not is_write_failure(exc) or (isinstance(exc, OSError) and exc.errno):
+        return exc
+    text = str(exc)
+    code = errno.ENOSPC if ("errno = 28" in text or "No space left" in text) else errno.EIO
+    return OSError(code, os.strerror(code))
 
 
 def _check_directory(path: str, what: str) -> str:

@@ -4,13 +4,11 @@ project file are `csv_io.export_result_csv` and `h5file.export_results`.
 """
 from __future__ import annotations
 
-import h5py
-
 from mbmap.engine.evaluate import Result
 
 from . import csv_io
 from .atomic import atomic_path
-from .h5file import LIBVER, RESULTS_FORMAT, write_robot, write_root
+from .h5file import RESULTS_FORMAT, h5_writer, write_robot, write_root
 from .h5results import write_result
 
 
@@ -24,7 +22,7 @@ def export_hdf5(result: Result, path, *, name: str = "result", robot=None, finge
     """`result` as a standalone results file (format "mbmap-results", /results/<name>, and
     /robot when `robot` (a RobotSpec) is given), written atomically."""
     with atomic_path(path, "results file") as tmp:
-        with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
+        with h5_writer(tmp) as f:
             write_root(f, RESULTS_FORMAT)
             f.attrs["source"] = "in-memory result"
             if robot is not None:

@@ -16,6 +16,7 @@ never uses pickle or eval; every problem is a ProjectFileError naming the file a
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
@@ -28,8 +29,8 @@ from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.engine.evaluate import Result
 
 from . import json_text, robot_json
-from .atomic import (atomic_path, describe_os_error, is_write_failure, remove_stale_temps,
-                     resolve_target)
+from .atomic import (as_os_error, atomic_path, describe_os_error, is_write_failure,
+                     remove_stale_temps, resolve_target)
 from .h5guard import audit, check_regular, create_checked, verify_stored
 from .h5results import read_group, read_info, write_result
 from .project import Project, check_name
@@ -299,15 +300,11 @@ def rewrite(project: Project, path, *, keep=(), source=None):
         stamp = project.stamp if read_here else (file_stamp(path), None)
         _check_unchanged(path, stamp)
     with atomic_path(path, "project file") as tmp:
-        with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
-            try:
-                write_structure(f, project)
-                if src is not None and os.path.exists(src):
-                    _carry(src, f, keep)
-                yield f
-            except BaseException:
-                _close_quietly(f)
-                raise
+        with h5_writer(tmp) as f:
+            write_structure(f, project)
+            if src is not None and os.path.exists(src):
+                _carry(src, f, keep)
+            yield f
         if same:
             _check_unchanged(path, stamp)
     project.stamp = (file_stamp(path), None)
@@ -338,9 +335,69 @@ def _carry(src, f, keep) -> None:
         s.close()
 
 
-def _close_quietly(f: h5py.File) -> None:
-    """Close a file being written after a failure, its open objects first (a full disk makes
-    the final flush fail: that error is the one already being raised)."""
+BALLAST_BYTES = 1 << 20       # reserved beside a file being written, released on failure
+
+
+@contextmanager
+def h5_writer(tmp):
+    """A new HDF5 file at the temporary path `tmp`, closed in a defined order. A full disk
+    must not leave HDF5 unable to close the file (its closing writes failing too left
+    half-closed objects that crashed the interpreter after the message), so a ballast of
+    BALLAST_BYTES is reserved beside it first. On failure the ballast is released and the
+    temporary truncated, then the file closed: its closing writes then have room. On normal
+    exit it is flushed (a full disk shows here, the file still open) and closed. Write
+    failures are raised as OSError (atomic_path turns them into the clean message)."""
+    ballast = _reserve(tmp + "-ballast")
+    # no chunk cache: MBMAP writes whole chunks, so each goes to disk at once and a full
+    # disk fails that write, not a later flush of cached chunks
+    try:
+        f = h5py.File(tmp, "w", libver=LIBVER, track_order=True, rdcc_nbytes=0)
+    except BaseException:
+        _release(ballast)
+        raise
+    try:
+        yield f
+        f.flush()
+        f.close()
+    except BaseException as exc:
+        _release(ballast)
+        _abandon(f, tmp)
+        err = as_os_error(exc)
+        if err is exc:
+            raise
+        raise err from None
+    _release(ballast)
+
+
+def _reserve(path) -> str:
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    try:
+        try:
+            os.posix_fallocate(fd, 0, BALLAST_BYTES)
+        except OSError as exc:
+            if exc.errno not in (errno.EOPNOTSUPP, errno.EINVAL, errno.ENOSYS):
+                raise
+            os.write(fd, bytes(BALLAST_BYTES))        # no fallocate on this file system
+    except OSError:
+        os.close(fd)
+        _release(path)
+        raise
+    os.close(fd)
+    return path
+
+
+def _release(path) -> None:
+    try:
+        os.remove(path)
+    except OSError:
+        pass
+
+
+def _abandon(f: h5py.File, tmp) -> None:
+    try:
+        os.truncate(tmp, 0)
+    except OSError:
+        pass
     try:
         f.close()
     except Exception:                      # noqa: BLE001 - the original error is raised
@@ -385,7 +442,7 @@ def export_results(project_path, out, names=None) -> list:
     if not names:
         raise ProjectFileError(f"{project_path}: no results to export; run the project first")
     with atomic_path(out, "results file") as tmp:
-        with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f, open_h5(project_path) as s:
+        with h5_writer(tmp) as f, open_h5(project_path) as s:
             write_root(f, RESULTS_FORMAT)
             f.attrs["source"] = os.path.abspath(project_path)
             write_robot(f, project.robot)
