@@ -70,7 +70,7 @@ def lookup(key) -> type:
     """A module type by name or by number (an int or a numeric string such as "8")."""
     types = all_types()
     text = str(key).strip()
-    if text.lstrip("-").isdigit():
+    if text.lstrip("-").isascii() and text.lstrip("-").isdigit():
         number = int(text)
         for cls in types.values():
             if cls.number == number:

@@ -32,6 +32,8 @@ class Parameter:
             x = float(value)
         except (TypeError, ValueError):
             raise ModelError(f"{where}: parameter '{self.name}' must be a number, got {value!r}") from None
+        except OverflowError:             # an integer beyond the float range
+            x = math.inf
         if not math.isfinite(x):
             raise ModelError(f"{where}: parameter '{self.name}' is not a finite number ({value!r})")
         if self.choices is not None:

@@ -172,6 +172,10 @@ class SweepDefinition:
             fail(self.source, "sequences", "expected a non-empty list of module sequences")
         self.sequences = []
         for k, s in enumerate(seqs):
+            if not isinstance(s, (str, list)) or (isinstance(s, list) and not all(
+                    isinstance(x, (str, int)) and not isinstance(x, bool) for x in s)):
+                fail(self.source, f"sequences[{k}]", "expected module numbers or names, e.g. "
+                     f"\"2 8 5\", got {s!r}"[:200])
             try:
                 spec = RobotSpec.from_sequence(s)
             except MBMAPError as exc:
@@ -326,11 +330,11 @@ class SweepDefinition:
         if not isinstance(figs, list) or not figs:
             fail(self.source, "figures", "expected a non-empty list of figure names")
         for f in figs:
-            if f not in FIGURES:
+            if not isinstance(f, str) or f not in FIGURES:
                 fail(self.source, "figures", f"unknown figure {f!r} (known: {', '.join(FIGURES)})")
         self.figures = list(dict.fromkeys(figs))
         self.rank_by = data.get("rank_by", self.figures[0])
-        if self.rank_by not in self.figures:
+        if not isinstance(self.rank_by, str) or self.rank_by not in self.figures:
             fail(self.source, "rank_by", f"{self.rank_by!r} is not among the figures computed")
         self.keep_best = count(data.get("keep_best", 5), self.source, "keep_best", 0)
         self.batch_size = count(data.get("batch_size", 20), self.source, "batch_size")
@@ -411,8 +415,10 @@ def _trajectory_to_json(spec: TrajectorySpec) -> dict:
 def _trajectory_from_json(d, where) -> TrajectorySpec:
     if not isinstance(d, dict) or set(d) - {"kind", "params", "rate", "n_samples"}:
         raise SweepError(f"{where}: expected a trajectory spec {{kind, params, rate or n_samples}}")
-    if d.get("kind") not in KINDS:
+    if not isinstance(d.get("kind"), str) or d.get("kind") not in KINDS:
         raise SweepError(f"{where}: unknown trajectory kind {d.get('kind')!r} (known: {', '.join(KINDS)})")
+    if not isinstance(d.get("params", {}), dict):
+        raise SweepError(f"{where}.params: expected an object of parameters")
     try:
         return TrajectorySpec(d["kind"], dict(d.get("params", {})), d.get("rate"), d.get("n_samples"))
     except MBMAPError as exc:

@@ -52,12 +52,24 @@ COARSE_SAMPLES = 2001                   # samples of the quick limit check befor
 GENERATION_FACTOR = 2.7                 # peak memory of generating, in units of t, q, qd, qdd
 
 
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:50] + "..."
+
+
+def _finite(x) -> bool:
+    try:
+        return math.isfinite(x)
+    except OverflowError:                  # an integer beyond the float range
+        return False
+
+
 def _jsonable(value, where):
     """float, or (nested) list of floats, from a number / sequence / array."""
     try:
         a = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TrajectoryError(f"{where} must be a number or a list of numbers, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise TrajectoryError(f"{where} must be a list of finite numbers, got {_short(value)}") from None
     if a.dtype == object:
         raise TrajectoryError(f"{where} must be a number or a list of numbers, got {value!r}")
     if not np.all(np.isfinite(a)):
@@ -82,8 +94,9 @@ class TrajectorySpec:
     n_samples: int | None = None
 
     def __post_init__(self):
-        if self.kind not in KINDS:
-            raise TrajectoryError(f"unknown trajectory kind {self.kind!r} (known: {', '.join(KINDS)})")
+        if not isinstance(self.kind, str) or self.kind not in KINDS:
+            raise TrajectoryError(f"unknown trajectory kind {_short(self.kind)} (known: "
+                                  f"{', '.join(KINDS)})")
         if not isinstance(self.params, dict):
             raise TrajectoryError(f"{self.kind} trajectory: params must be a dict, got "
                                   f"{type(self.params).__name__}")
@@ -123,7 +136,7 @@ class TrajectorySpec:
                                   f"n_samples, {'not both' if self.rate is not None else 'got neither'}")
         if self.rate is not None:
             if isinstance(self.rate, bool) or not isinstance(self.rate, (int, float)) \
-                    or not math.isfinite(self.rate) or self.rate <= 0:
+                    or not _finite(self.rate) or self.rate <= 0:
                 raise TrajectoryError(f"{self.kind} trajectory: rate must be a number > 0 [Hz], "
                                       f"got {self.rate!r}")
             object.__setattr__(self, "rate", float(self.rate))
