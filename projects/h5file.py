@@ -31,7 +31,7 @@ from mbmap.engine.evaluate import Result
 from . import json_text, robot_json
 from .atomic import (as_os_error, atomic_path, describe_os_error, is_write_failure,
                      remove_stale_temps, resolve_target)
-from .h5guard import audit, check_regular, create_checked, verify_stored
+from .h5guard import H5_ERRORS, audit, check_regular, create_checked, verify_stored
 from .h5results import read_group, read_info, write_result
 from .project import Project, check_name
 from .trajectory_spec import KINDS, TrajectorySpec
@@ -78,7 +78,7 @@ def open_h5(path, what: str = "project file") -> h5py.File:
     except ProjectFileError:
         f.close()
         raise
-    except (KeyError, OSError, ValueError, TypeError, RuntimeError) as exc:
+    except H5_ERRORS as exc:
         f.close()
         raise ProjectFileError(f"{path}: damaged {what}: "
                                f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
@@ -92,7 +92,7 @@ def open_file(path, what: str = "project file"):
     f = open_h5(path, what)
     try:
         yield f
-    except (KeyError, OSError, ValueError, TypeError, RuntimeError) as exc:
+    except H5_ERRORS as exc:
         raise ProjectFileError(f"{os.fspath(path)}: damaged {what}: "
                                f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
     finally:
@@ -326,7 +326,7 @@ def _carry(src, f, keep) -> None:
             if group in s:
                 verify_stored(s[group], f"{src}:/{group}")
                 s.copy(s[group], f, group)
-    except (KeyError, OSError, ValueError, TypeError, RuntimeError) as exc:
+    except H5_ERRORS as exc:
         if is_write_failure(exc):
             raise                          # disk full, ...: atomic_path says so
         raise ProjectFileError(f"{src}: damaged project file: "

@@ -39,6 +39,9 @@ ALLOWED_FILTERS = {h5py.h5z.FILTER_DEFLATE: "gzip", h5py.h5z.FILTER_SHUFFLE: "sh
 MAX_RATIO = 1100                 # deflate cannot expand data by more than ~1032 : 1
 SLACK_BYTES = 1 << 20            # small datasets: metadata and fill values
 SHA_ATTR = "data_sha256"
+# what h5py raises for damaged bytes, besides ProjectFileError's own checks
+H5_ERRORS = (KeyError, OSError, ValueError, TypeError, RuntimeError, SystemError, IndexError,
+             UnicodeDecodeError, OverflowError)
 
 
 def check_regular(path, what: str = "project file") -> os.stat_result:

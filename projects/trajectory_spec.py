@@ -191,11 +191,17 @@ class TrajectorySpec:
                                   f"{self.n_joints} joint(s) but the robot has {na} active joint(s) "
                                   f"({', '.join(model.active_names)})")
         self._check_before(model, name)
-        if self.kind == "samples":
-            traj = tr.from_samples(**self.params, name=name)
-        else:
-            sampling = {"rate": self.rate} if self.rate is not None else {"n_samples": self.n_samples}
-            traj = _GENERATORS[self.kind](**self.params, **sampling, name=name)
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):   # check_motion reports them
+                if self.kind == "samples":
+                    traj = tr.from_samples(**self.params, name=name)
+                else:
+                    sampling = ({"rate": self.rate} if self.rate is not None
+                                else {"n_samples": self.n_samples})
+                    traj = _GENERATORS[self.kind](**self.params, **sampling, name=name)
+        except (ValueError, ArithmeticError) as exc:      # e.g. overflowing spline slopes
+            raise TrajectoryError(f"the {self.kind} trajectory cannot be generated from these "
+                                  f"parameters ({' '.join(str(exc).split()[:12])})") from None
         check_motion(traj, list(model.active_names))
         self._check_limits(traj, model)
         return traj
@@ -210,8 +216,11 @@ class TrajectorySpec:
         if self.kind == "spline":
             duration = float(np.ptp(p["times"])) if np.size(p["times"]) else 0.0
         elif self.kind == "trapezoidal":
-            dist = np.abs(np.subtract(p["q1"], p["q0"]))
-            v, a = np.broadcast_to(p["v_max"], dist.shape), np.broadcast_to(p["a_max"], dist.shape)
+            try:
+                dist = np.abs(np.subtract(p["q1"], p["q0"]))
+                v, a = np.broadcast_to(p["v_max"], dist.shape), np.broadcast_to(p["a_max"], dist.shape)
+            except ValueError:                  # mismatched shapes: the generator says which
+                return 0.0
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 duration = float(np.max(dist / v + v / a, initial=0.0))
         else:
@@ -230,8 +239,9 @@ class TrajectorySpec:
         check_memory(need, f"{label} ({n:.4g} samples of {model.n_active} joints)", TrajectoryError)
         if self.kind in ("quintic", "trapezoidal"):          # monotonic between the ends
             lo, up = model.coord_lower[:model.n_active], model.coord_upper[:model.n_active]
-            ends = np.array([np.broadcast_to(np.asarray(self.params[k], float), lo.shape)
-                             for k in ("q0", "q1")])
+            if any(np.shape(self.params[k]) != lo.shape for k in ("q0", "q1")):
+                return                              # the generator names the shape at fault
+            ends = np.array([self.params["q0"], self.params["q1"]], dtype=float)
             if np.any(ends > up + 1e-9 * np.abs(up)) or np.any(ends < lo - 1e-9 * np.abs(lo)):
                 # a coarse copy finds where the move leaves its limits, without generating it
                 coarse = _GENERATORS[self.kind](**self.params, n_samples=COARSE_SAMPLES)

@@ -145,13 +145,14 @@ def test_robot_descriptions(data):
 
 # ---------------------------------------------------------------- trajectory specs
 MODEL = RobotSpec.from_sequence("2 3 5").build()
-SPECS = [{"kind": "quintic", "params": {"q0": [0, 0, 0], "q1": [0.1, 0.2, 0.1], "duration": 1.0},
+N = MODEL.n_active
+SPECS = [{"kind": "quintic", "params": {"q0": [0.0] * N, "q1": [0.1] * N, "duration": 1.0},
           "rate": 50},
-         {"kind": "trapezoidal", "params": {"q0": [0, 0, 0], "q1": [0.3, 0, 0.1], "v_max": 1.0,
-                                            "a_max": 2.0}, "n_samples": 40},
-         {"kind": "spline", "params": {"times": [0, 0.5, 1.0], "waypoints": [[0, 0, 0], [0.1, 0.1, 0],
-                                                                              [0, 0.2, 0]]}, "rate": 40},
-         {"kind": "sinusoid", "params": {"q0": [0, 0, 0], "amplitude": 0.1, "frequency": 1.0,
+         {"kind": "trapezoidal", "params": {"q0": [0.0] * N, "q1": [0.3] + [0.1] * (N - 1),
+                                            "v_max": 1.0, "a_max": 2.0}, "n_samples": 40},
+         {"kind": "spline", "params": {"times": [0, 0.5, 1.0],
+                                       "waypoints": [[0.0] * N, [0.1] * N, [0.0] * N]}, "rate": 40},
+         {"kind": "sinusoid", "params": {"q0": [0.0] * N, "amplitude": 0.1, "frequency": 1.0,
                                          "duration": 1.0, "phase": 0.0}, "rate": 50}]
 
 
@@ -169,8 +170,9 @@ def test_trajectory_specs(data):
 
 
 # ---------------------------------------------------------------- CSV trajectories
-CSV = ("# sampled motion\ntime [s],q:1_joint/q [rad],2_joint/q,3_joint/q\n"
-       + "".join(f"{0.01 * i:g},{0.01 * i:g},{-0.02 * i:g},{0.005 * i:g}\n" for i in range(8)))
+CSV = ("# sampled motion\ntime [s]," + ",".join(f"q:{n} [rad]" for n in MODEL.active_names) + "\n"
+       + "".join(f"{0.01 * i:g}," + ",".join(f"{0.01 * i * (k + 1):g}" for k in range(N)) + "\n"
+                 for i in range(8)))
 
 
 @_settings("csv")
