@@ -48,7 +48,7 @@ class Journal:
             raise ProjectFileError(f"{self.path}: cannot read the sweep journal "
                                    f"({describe_os_error(exc)})") from None
         whole = raw[:raw.rfind(b"\n") + 1]
-        if len(whole) < len(raw):
+        if len(whole) < len(raw) or not raw:
             self._recover(whole, len(raw) - len(whole))
         lines = whole.decode("utf-8", "replace").split("\n")
         if not whole:
@@ -77,7 +77,8 @@ class Journal:
     def _recover(self, whole: bytes, dropped: int) -> None:
         """Cut a torn tail off the journal (or remove a journal with no whole line)."""
         what = (f"kept the records up to its last whole line, dropped {dropped} bytes of a "
-                "torn one" if whole else "it holds no whole line and is started afresh")
+                "torn one" if whole else "it holds no whole line (it is empty) and is started "
+                "afresh")
         warnings.warn(f"{self.path}: the sweep journal was cut short (an interrupted write); "
                       f"{what}", RuntimeWarning, stacklevel=3)
         try:
