@@ -69,7 +69,7 @@ def _jsonable(value, where):
     try:
         a = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
-        raise TrajectoryError(f"{where} must be a list of finite numbers, got {_short(value)}") from None
+        raise TrajectoryError(f"{where} must be a number or a list of numbers, got {_short(value)}") from None
     if a.dtype == object:
         raise TrajectoryError(f"{where} must be a number or a list of numbers, got {value!r}")
     if not np.all(np.isfinite(a)):
