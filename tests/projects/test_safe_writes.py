@@ -248,11 +248,15 @@ def test_a_local_sweep_cluster_admits_no_stranger_and_no_dashboard():
 
     from distributed import Client
     from distributed.security import Security
+    def listening(port):
+        with socket.socket() as s:
+            return s.connect_ex(("127.0.0.1", port)) == 0
+    busy = listening(8787)                  # another cluster of this session or machine
     client, cluster = sweep_run._client(None, 1)
     try:
         assert cluster.scheduler_address.startswith("tls://127.0.0.1:")
-        with socket.socket() as s:
-            assert s.connect_ex(("127.0.0.1", 8787)) != 0
+        http_ports = {sock.getsockname()[1] for sock in cluster.scheduler.http_server._sockets.values()}
+        assert 8787 not in http_ports and (busy or not listening(8787))
         for security in (None, Security.temporary()):           # no TLS, or other credentials
             with pytest.raises((OSError, TimeoutError, TypeError, ValueError)):
                 Client(cluster.scheduler_address, security=security, timeout="3s")
