@@ -33,6 +33,8 @@ class Parameter:
         except (TypeError, ValueError):
             raise ModelError(f"{where}: parameter '{self.name}' must be a number, got {value!r}",
                              parameter=self.name, quantity="parameter") from None
+        except OverflowError:             # an integer beyond the float range
+            x = math.inf
         if not math.isfinite(x):
             raise ModelError(f"{where}: parameter '{self.name}' is not a finite number ({value!r})",
                              parameter=self.name, quantity="parameter")

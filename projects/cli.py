@@ -27,6 +27,7 @@ from . import cli_catalog, cli_completion, cli_size
 from .cli_logging import command_output
 from .cli_output import output_path, silence_closed_pipe, writes_to_stdout
 from .version import MBMAP_VERSION
+from .safe_text import printable
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 EXIT_USAGE = 64                    # sysexits.h EX_USAGE: the command line is malformed
@@ -182,7 +183,8 @@ def _progress(args, label: str, unit: str = "sample"):
 def _out(args, text: str) -> None:
     """A progress or success message: on stdout, or on stderr when stdout carries a file."""
     if not getattr(args, "quiet", False):
-        print(text, file=sys.stderr if getattr(args, "stdout_taken", False) else sys.stdout)
+        stream = sys.stderr if getattr(args, "stdout_taken", False) else sys.stdout
+        print(printable(text), file=stream)
 
 
 # ---------------------------------------------------------------- commands
@@ -503,7 +505,8 @@ def _cmd_sweep(args) -> int:
     for k, (index, value) in enumerate(s.best, start=1):
         _out(args, f"  best {k}: candidate {index} ({value:.4g})")
     for e in s.errors:
-        print(f"mbmap sweep: warning: a task failed, its candidates stay to do: {e}", file=sys.stderr)
+        print(printable(f"mbmap sweep: warning: a task failed, its candidates stay to do: {e}",
+                        newlines=False), file=sys.stderr)
     if not s.complete:
         print(f"mbmap sweep: {s.n_candidates - s.n_evaluated} candidates still to do; run "
               "again to resume", file=sys.stderr)
@@ -529,7 +532,7 @@ def _cmd_gui(args) -> int:
 
 # ---------------------------------------------------------------- entry point
 def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split()) or type(exc).__name__
+    return printable(" ".join(str(exc).split()), newlines=False) or type(exc).__name__
 
 
 def main(argv=None) -> int:

@@ -12,6 +12,8 @@ from mbmap.engine.drive_selection import OBJECTIVES
 from mbmap.engine.drives import CHECKS
 from mbmap.engine.errors import MBMAPError
 
+from .safe_text import printable
+
 
 def add_parser(sub) -> None:
     s = sub.add_parser("size", help="choose each joint's motor and gearbox from catalogues "
@@ -99,21 +101,21 @@ def run(args) -> int:
         raise MBMAPError(f"--candidates: expected K >= 0, got {args.candidates}")
     selection, checks = drive_store.size_project(args.project, args.motors, args.gearboxes,
                                                  args.objective, given=args.check)
-    print(report(selection, checks))
+    _say(report(selection, checks))
     if args.check is not None:
         found = violations_text(selection, checks)
-        print(found or "every drive fits on every trajectory")
+        _say(found or "every drive fits on every trajectory")
         _status(args, f"{args.project}: stored as analysis 'drive_selection' (given drives)")
         return 0
     if args.candidates:
-        print(candidates_text(selection, args.candidates))
+        _say(candidates_text(selection, args.candidates))
     short = selection.shortfalls()
     if short:
         names = selection.model.active_names
         for j, closest in short:
-            print(f"NO DRIVE FITS joint {j + 1} ({names[j]}); the closest, {closest.drive.name}, misses:")
+            _say(f"NO DRIVE FITS joint {j + 1} ({names[j]}); the closest, {closest.drive.name}, misses:")
             for v in closest.failures:
-                print(f"    {failure_text(v)}")
+                _say(f"    {failure_text(v)}")
         j, closest = short[0]
         raise MBMAPError(f"no motor + gearbox of the catalogues fits joint {j + 1} "
                          f"({names[j]}): {failure_text(closest.failures[0])}; nothing stored")
@@ -124,4 +126,9 @@ def run(args) -> int:
 def _status(args, text: str) -> None:
     """A line about what was done (not the requested report): silenced by --quiet."""
     if not getattr(args, "quiet", False):
-        print(text)
+        _say(text)
+
+
+def _say(text: str) -> None:
+    """Print text that may hold names from files, control characters escaped."""
+    print(printable(text))

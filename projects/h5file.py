@@ -16,6 +16,7 @@ never uses pickle or eval; every problem is a ProjectFileError naming the file a
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import logging
@@ -28,8 +29,10 @@ import numpy as np
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 from mbmap.engine.evaluate import Result
 
-from . import h5scales, robot_json
-from .atomic import atomic_path, describe_os_error
+from . import h5scales, json_text, robot_json
+from .atomic import (as_os_error, atomic_path, describe_os_error, is_write_failure,
+                     remove_stale_temps, resolve_target)
+from .h5guard import H5_ERRORS, audit, check_regular, create_checked, verify_stored
 from .h5results import read_group, read_info, write_result
 from .project import Project, check_name
 from .trajectory_spec import KINDS, TrajectorySpec
@@ -52,16 +55,16 @@ def _sha(text: str) -> str:
 
 # ---------------------------------------------------------------- opening and checking
 def open_h5(path, what: str = "project file") -> h5py.File:
-    """An HDF5 file opened read-only; ProjectFileError for a missing, unreadable or non-HDF5 file."""
+    """An HDF5 file opened read-only and audited (projects.h5guard: nothing outside the file is
+    ever read); ProjectFileError for a missing, unreadable, non-regular, non-HDF5 or refused
+    file. Temporary files of writers of `path` that no longer run are removed first."""
     path = os.fspath(path)
-    if os.path.isdir(path):
-        raise ProjectFileError(f"{path}: is a directory, not a {what}")
-    if not os.path.exists(path):
-        raise ProjectFileError(f"{path}: no such file")
-    if os.path.getsize(path) == 0:
+    st = check_regular(path, what)
+    if st.st_size == 0:
         raise ProjectFileError(f"{path}: the file is empty, not a {what}")
+    remove_stale_temps(path)
     try:
-        return h5py.File(path, "r")
+        f = h5py.File(path, "r")
     except OSError as exc:
         text = str(exc)
         if "truncated" in text:
@@ -73,6 +76,16 @@ def open_h5(path, what: str = "project file") -> h5py.File:
         else:
             why = f"damaged or not an HDF5 file ({text.split('(')[-1].rstrip(')')})"
         raise ProjectFileError(f"{path}: cannot open as a {what}: {why}") from None
+    try:
+        audit(f, path)
+    except ProjectFileError:
+        f.close()
+        raise
+    except H5_ERRORS as exc:
+        f.close()
+        raise ProjectFileError(f"{path}: damaged {what}: "
+                               f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
+    return f
 
 
 @contextmanager
@@ -82,7 +95,7 @@ def open_file(path, what: str = "project file"):
     f = open_h5(path, what)
     try:
         yield f
-    except (KeyError, OSError, ValueError, TypeError, RuntimeError) as exc:
+    except H5_ERRORS as exc:
         raise ProjectFileError(f"{os.fspath(path)}: damaged {what}: "
                                f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
     finally:
@@ -136,10 +149,7 @@ def _read_trajectory(g, where) -> TrajectorySpec:
         raise ProjectFileError(f"{where}: missing attribute 'spec'")
     if g.attrs.get("sha256") != _sha(text):
         raise ProjectFileError(f"{where}: checksum mismatch: the trajectory spec is damaged")
-    try:
-        d = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ProjectFileError(f"{where}: spec is not valid JSON ({exc.msg})") from None
+    d = json_text.loads(text, f"{where}: spec")
     if not isinstance(d, dict) or set(d) - _SPEC_KEYS:
         raise ProjectFileError(f"{where}: spec has unknown keys {sorted(set(d) - _SPEC_KEYS)}"
                                if isinstance(d, dict) else f"{where}: spec is not a JSON object")
@@ -172,8 +182,22 @@ def load_project(path) -> Project:
     """The Project stored in `path` (robot, trajectory specs, result metadata)."""
     path = os.fspath(path)
     log.debug("reading project %s", path)
+    stamp = file_stamp(path)
     with open_file(path) as f:
-        return _READERS[check_format(f, path)](f, path)
+        project = _READERS[check_format(f, path)](f, path)
+    project.stamp = (stamp, content_signature(project))
+    return project
+
+
+def content_signature(project: Project) -> str:
+    """sha256 of what a save of `project` replaces: the robot, the trajectories and the
+    stored results (by name, fingerprint and time). Analyses and sweeps are not in it: every
+    save carries them over from the file as it is then."""
+    results = sorted((n, i.fingerprint, i.created, i.n_samples) for n, i in project.results.items())
+    text = json.dumps([robot_json.canonical(robot_json.to_dict(project.robot, full=True)),
+                       [(n, s.canonical()) for n, s in project.trajectories.items()], results],
+                      sort_keys=True, default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def read_result(path, name, fields=None) -> Result:
@@ -220,53 +244,168 @@ def write_structure(f: h5py.File, project: Project) -> None:
         if spec.kind == "samples":
             for k, a in spec.params.items():
                 opts = {"compression": "gzip", "shuffle": True} if a.size else {}
-                g.create_dataset(k, data=a, **opts)
+                create_checked(g, k, a, **opts)
     f.create_group("results", track_order=True)
+
+
+def file_stamp(path):
+    """(inode, size, mtime) of the file at `path` (a link's target), or None if there is none:
+    a file replaced or rewritten by another program gets another stamp."""
+    try:
+        st = os.stat(path)
+        return st.st_ino, st.st_size, st.st_mtime_ns
+    except (OSError, TypeError, ValueError):
+        return None
+
+
+def _same_file(a, b) -> bool:
+    try:
+        return a is not None and os.path.samefile(a, b)
+    except (OSError, TypeError, ValueError):
+        return False
+
+
+def _check_unchanged(path, stamp) -> None:
+    """ProjectFileError unless the file at `path` is as `stamp` (file stamp, content
+    signature or None) says it was read: the same file, or one whose robot, trajectories and
+    results are the same (another program added an analysis or a sweep, which a save keeps)."""
+    seen, signature = stamp
+    if file_stamp(path) == seen:
+        return
+    if signature is not None:
+        try:
+            if content_signature(load_project(path)) == signature:
+                return
+        except MBMAPError:
+            pass
+    raise ProjectFileError(f"{path}: changed on disk by another program since MBMAP read it; "
+                           "not overwritten: the file keeps the other program's version and "
+                           "these changes are not saved (open or run it again)")
 
 
 @contextmanager
 def rewrite(project: Project, path, *, keep=(), source=None):
     """Atomically (re)write the project file `path`: yields the open temporary h5py.File with
-    the structure written and the results `keep` copied (as stored) from `source`. On normal
-    exit the file is closed and replaces `path`; if `source` is `path` and it changed on disk
-    meanwhile, nothing is replaced (ProjectFileError)."""
-    path = os.fspath(path)
+    the structure written and the results `keep` copied (as stored, after checking every
+    chunk) from `source`. On normal exit the file is closed and replaces `path`.
+
+    The guard against lost updates: if `source` is `path` and the file changed on disk since
+    `project` was read from it (project.stamp), or since this call began, nothing is replaced
+    (ProjectFileError saying the other program's version is kept)."""
+    path = resolve_target(path, "project file")
     keep = list(keep)
     src = os.fspath(source) if source is not None else None
     if keep and (src is None or not os.path.exists(src)):
         raise ProjectFileError(f"{path}: cannot keep results {keep}: the project has no file "
                                "to copy them from")
-    same = src is not None and os.path.abspath(src) == os.path.abspath(path)
-    stamp = _stamp(src) if same else None
+    same = _same_file(src, path)
+    if same:
+        read_here = project.stamp is not None and _same_file(project.path, path)
+        stamp = project.stamp if read_here else (file_stamp(path), None)
+        _check_unchanged(path, stamp)
     with atomic_path(path, "project file") as tmp:
-        with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f:
+        with h5_writer(tmp) as f:
             write_structure(f, project)
             if src is not None and os.path.exists(src):
-                s = open_h5(src)
-                try:
-                    check_format(s, src)
-                    res = _member(s, "results", src)
-                    for name in keep:
-                        if name not in res:
-                            raise ProjectFileError(f"{src}: no result named {name!r} to keep")
-                        h5scales.copy_group(res[name], f["results"], name)
-                    for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
-                        if group in s:
-                            h5scales.copy_group(s[group], f, group)
-                finally:
-                    s.close()
+                _carry(src, f, keep)
             yield f
-        if same and _stamp(src) != stamp:
-            raise ProjectFileError(f"{src}: changed on disk by another program meanwhile; "
-                                   f"not overwritten (the other program's version is kept)")
+        if same:
+            _check_unchanged(path, stamp)
+    project.stamp = (file_stamp(path), None)
 
 
-def _stamp(path):
+def _carry(src, f, keep) -> None:
+    """Copy the results `keep` and the carried groups of `src` into the open file `f`, each
+    read through first so a damaged chunk is refused, not copied."""
+    s = open_h5(src)
     try:
-        st = os.stat(path)
-        return st.st_ino, st.st_size, st.st_mtime_ns
-    except (OSError, TypeError):
-        return None
+        check_format(s, src)
+        res = _member(s, "results", src)
+        for name in keep:
+            if name not in res:
+                raise ProjectFileError(f"{src}: no result named {name!r} to keep")
+            verify_stored(res[name], f"{src}:/results/{name}")
+            h5scales.copy_group(res[name], f["results"], name)
+        for group in CARRIED_GROUPS:   # analyses and sweeps travel with the file
+            if group in s:
+                verify_stored(s[group], f"{src}:/{group}")
+                h5scales.copy_group(s[group], f, group)
+    except H5_ERRORS as exc:
+        if is_write_failure(exc):
+            raise                          # disk full, ...: atomic_path says so
+        raise ProjectFileError(f"{src}: damaged project file: "
+                               f"{str(exc).split('(')[0].strip() or type(exc).__name__}") from None
+    finally:
+        s.close()
+
+
+BALLAST_BYTES = 1 << 20       # reserved beside a file being written, released on failure
+
+
+@contextmanager
+def h5_writer(tmp):
+    """A new HDF5 file at the temporary path `tmp`, closed in a defined order. A full disk
+    must not leave HDF5 unable to close the file (its closing writes failing too left
+    half-closed objects that crashed the interpreter after the message), so a ballast of
+    BALLAST_BYTES is reserved beside it first. On failure the ballast is released and the
+    temporary truncated, then the file closed: its closing writes then have room. On normal
+    exit it is flushed (a full disk shows here, the file still open) and closed. Write
+    failures are raised as OSError (atomic_path turns them into the clean message)."""
+    ballast = _reserve(tmp + "-ballast")
+    # no chunk cache: MBMAP writes whole chunks, so each goes to disk at once and a full
+    # disk fails that write, not a later flush of cached chunks
+    try:
+        f = h5py.File(tmp, "w", libver=LIBVER, track_order=True, rdcc_nbytes=0)
+    except BaseException:
+        _release(ballast)
+        raise
+    try:
+        yield f
+        f.flush()
+        f.close()
+    except BaseException as exc:
+        _release(ballast)
+        _abandon(f, tmp)
+        err = as_os_error(exc)
+        if err is exc:
+            raise
+        raise err from None
+    _release(ballast)
+
+
+def _reserve(path) -> str:
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    try:
+        try:
+            os.posix_fallocate(fd, 0, BALLAST_BYTES)
+        except OSError as exc:
+            if exc.errno not in (errno.EOPNOTSUPP, errno.EINVAL, errno.ENOSYS):
+                raise
+            os.write(fd, bytes(BALLAST_BYTES))        # no fallocate on this file system
+    except OSError:
+        os.close(fd)
+        _release(path)
+        raise
+    os.close(fd)
+    return path
+
+
+def _release(path) -> None:
+    try:
+        os.remove(path)
+    except OSError:
+        pass
+
+
+def _abandon(f: h5py.File, tmp) -> None:
+    try:
+        os.truncate(tmp, 0)
+    except OSError:
+        pass
+    try:
+        f.close()
+    except Exception:                      # noqa: BLE001 - the original error is raised
+        pass
 
 
 def save_project(project: Project, path, *, results: dict | None = None) -> None:
@@ -291,6 +430,7 @@ def save_project(project: Project, path, *, results: dict | None = None) -> None
                                        fingerprint=project.fingerprint(name))
     project.results = {**{n: project.results[n] for n in keep}, **infos}
     project.path = path
+    project.stamp = (file_stamp(path), content_signature(project))
     log.info("saved project %s (%d trajectories, %d results)", path, len(project.trajectories),
              len(project.results))
 
@@ -308,7 +448,7 @@ def export_results(project_path, out, names=None) -> list:
     if not names:
         raise ProjectFileError(f"{project_path}: no results to export; run the project first")
     with atomic_path(out, "results file") as tmp:
-        with h5py.File(tmp, "w", libver=LIBVER, track_order=True) as f, open_h5(project_path) as s:
+        with h5_writer(tmp) as f, open_h5(project_path) as s:
             write_root(f, RESULTS_FORMAT)
             f.attrs["source"] = os.path.abspath(project_path)
             write_robot(f, project.robot)
