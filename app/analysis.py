@@ -16,6 +16,7 @@ from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
 
 from mbmap.engine.errors import MBMAPError
 from mbmap.engine.evaluate import Result, iter_evaluate, joint_units, labels, result_shapes
+from mbmap.projects.h5results import check_result_chunk, layout
 
 from . import bridge
 from .messages import display_message
@@ -130,8 +131,10 @@ def evaluate_with_progress(model, traj, base=None, progress=None, cancel=None, c
     chunk = chunk or max(256, min(2048, n // 20 or 1))
     shapes = result_shapes(model)
     arrays = {k: np.empty((n, *s)) for k, s in shapes.items()}
+    fields = layout(model)
     try:
         for sl, part in iter_evaluate(model, traj.t, traj.q, traj.qd, traj.qdd, base, chunk=chunk):
+            check_result_chunk(fields, part, sl)     # never a NaN on screen without a word
             for k, v in part.items():
                 arrays[k][sl] = v
             if progress is not None:

@@ -123,6 +123,28 @@ class NonFiniteResult(MBMAPError):
     joint and the sample time. Such results are never stored."""
 
 
+def check_result_chunk(layout: dict, arrays: dict, sl: slice) -> None:
+    """Refuse a chunk (samples `sl`) of result `arrays` holding NaN or infinity, naming the
+    quantity, the module (body, joint or cut) and the sample time (NonFiniteResult). One
+    check for every place results are made: the project file's writer and the window."""
+    for field in layout:
+        a = np.asarray(arrays[field], dtype=np.float64)
+        if not np.isfinite(a).all():
+            raise NonFiniteResult(_non_finite(layout, field, a, arrays.get("time"), sl.start))
+
+
+def _non_finite(layout, field, a, time, start) -> str:
+    """Where the first NaN/infinity of `a` (a chunk of array `field` from sample `start`)
+    is: the quantity, the module (body, joint or cut) of axis 1, the sample time."""
+    idx = np.argwhere(~np.isfinite(a))[0]
+    labels = layout[field][1].get("columns")
+    at = f" of {labels[idx[1]]}" if labels is not None and len(idx) > 1 and idx[1] < len(labels) else ""
+    t = f"t = {float(time[idx[0]]):.6g} s" if time is not None and np.isfinite(time[idx[0]]) \
+        else f"sample {start + int(idx[0])}"
+    return (f"the evaluation gave {a[tuple(idx)]} for {field}{at} at {t} "
+            f"({RESULT_FIELDS[field][1]}): the input overflows the computation there")
+
+
 class ResultWriter:
     """Creates the datasets of one result in `parent` (the /results group) and fills them
     slice by slice; `finish()` marks the result complete. Shapes are checked on every write.
@@ -175,23 +197,11 @@ class ResultWriter:
                 raise RuntimeError(f"result '{field}': chunk shape {a.shape}, expected "
                                    f"{(sl.stop - sl.start, *d.shape[1:])}")
             if not np.isfinite(a).all():
-                raise NonFiniteResult(self._non_finite(field, a, arrays.get("time"), sl.start))
+                raise NonFiniteResult(_non_finite(self.layout, field, a, arrays.get("time"),
+                                                  sl.start) + "; nothing was stored")
             if a.size:
                 d[sl] = a
         h5sizing.gather(self.sizing, arrays)
-
-    def _non_finite(self, field, a, time, start) -> str:
-        """Where the first NaN/infinity of `a` (a chunk of array `field` from sample `start`)
-        is: the quantity, the module (body, joint or cut) of axis 1, the sample time."""
-        idx = np.argwhere(~np.isfinite(a))[0]
-        labels = self.layout[field][1].get("columns")
-        at = f" of {labels[idx[1]]}" if labels is not None and len(idx) > 1 and idx[1] < len(labels) else ""
-        t = f"t = {float(time[idx[0]]):.6g} s" if time is not None and np.isfinite(time[idx[0]]) \
-            else f"sample {start + int(idx[0])}"
-        value = a[tuple(idx)]
-        return (f"the evaluation gave {value} for {field}{at} at {t} "
-                f"({RESULT_FIELDS[field][1]}): the input overflows the computation there; "
-                "nothing was stored")
 
     def finish(self, seconds: float = 0.0, note: str = "") -> ResultInfo:
         """Mark the result complete; `note` (e.g. why a simulation stopped) is kept as the

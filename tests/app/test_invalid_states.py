@@ -55,3 +55,29 @@ def test_a_long_problem_is_readable_whole(make_window, qtbot, wait_shown):
     assert w.problems.detail.text() == problem.message
     assert w.problems.detail.wordWrap() and w.problems.detail.isVisibleTo(w.problems)
     assert "white-space: pre-wrap" in item.toolTip(3)
+
+
+def test_a_non_finite_evaluation_is_a_problem_not_a_curve(monkeypatch):
+    """Whatever makes an evaluation overflow, the window reports the quantity, joint and time
+    instead of plotting NaN (the same check as the project file's writer)."""
+    import numpy as np
+
+    from mbmap.app import analysis
+    from mbmap.app.bridge import default_spec
+    from mbmap.module_library import RobotSpec as Spec
+
+    real = analysis.iter_evaluate
+
+    def overflowing(*args, **kwargs):
+        for sl, part in real(*args, **kwargs):
+            if sl.start <= 3 < sl.stop:
+                part["effort"][3 - sl.start, 1] = np.inf
+            yield sl, part
+    monkeypatch.setattr(analysis, "iter_evaluate", overflowing)
+    model = Spec.from_sequence("2 3").build()
+    traj = default_spec(model).generate(model)
+    problems = []
+    assert analysis.evaluate_with_progress(model, traj, problems=problems) is None
+    (p,) = problems
+    assert p.stage == "evaluation" and "effort of 2_elbow_revolute" in p.message
+    assert f"t = {traj.t[3]:.6g} s" in p.message
