@@ -65,10 +65,9 @@ def initial_document(project_path=None):
             project = bridge.load_project(path)
             snapshot = snapshot_from_project(project)
             stored = bridge.stored_result(project, snapshot.current)
-            doc = Document(snapshot)
+            # the bundled example opens as a new document; a project as itself ("opened")
+            doc = Document(snapshot, path if project_path else None)
             doc.project = project            # its stored results, shown and saved with it
-            if project_path:                 # the bundled example opens as a new document
-                doc.path = path
             if stored is not None:
                 doc.results[snapshot.current] = (snapshot.robot, snapshot.trajectory, stored)
             return doc, None

@@ -120,3 +120,20 @@ def test_refused_trajectory_name_message_clears(make_window, qtbot, wait_shown):
     wait_shown(w)
     assert not w.traj_list.message.isVisibleTo(w.traj_list)
     assert "already exists" not in w.status.currentMessage()
+
+
+def test_a_project_given_on_the_command_line_opens_as_itself(tmp_path, qtbot):
+    import shutil
+
+    from mbmap.app.main import EXAMPLE, initial_document
+    from mbmap.app.window import MainWindow
+
+    path = tmp_path / "t3.h5"
+    shutil.copyfile(EXAMPLE, path)
+    doc, error = initial_document(str(path))
+    assert error is None and doc.path == str(path) and doc.origin == "opened"
+    w = MainWindow(doc, restore_layout=False)
+    qtbot.addWidget(w)
+    assert w.status.modified.text() == "no changes since opened"
+    example, _ = initial_document(None)          # the bundled example: a new document
+    assert example.path is None and example.origin == "new"
