@@ -1,7 +1,7 @@
 """Closure equations of a module's cuts in general 3-D form, from batched chain poses relative
 to the module's input frame I: residual, Jacobian and the acceleration bias (LOOPS.md §1–3).
 
-Shapes: n samples; m closure equations (two per cut); n_coord module coordinates, actives
+Shapes: n samples; m closure equations (two per planar or axis cut, three per point cut); n_coord module coordinates, actives
 first, then passives.
 """
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 from .kinematics import chain_poses
 from .model import FIXED, PRISMATIC, REVOLUTE
 from .smallmat import block_lower_inverse, inverse
-from .structure import ModuleStructure
+from .structure import ModuleStructure, cut_rows
 
 _KIND = {"fixed": FIXED, "revolute": REVOLUTE, "prismatic": PRISMATIC}
 
@@ -84,29 +84,30 @@ def geometry(st: ModuleStructure, ch: Chain, q: np.ndarray, projectors=None) -> 
     n = q.shape[0]
     R, p = chain_poses(ch.parent, ch.kind, ch.position, ch.rotation, ch.axis, ch.offset,
                        ch.coord, q, np.eye(3), np.zeros(3))
-    m = 2 * len(st.cuts)
+    rows_of = cut_rows(st.cuts)
+    m = sum(cut.rows for cut in st.cuts)
     res = np.empty((n, m))
     jac = np.zeros((n, m, q.shape[1]))
     pts, projs = [], []
     for c, cut in enumerate(st.cuts):
-        rows = slice(2 * c, 2 * c + 2)
+        rows = rows_of[c]
         side = {}
         for sign, body, local in ((1.0, cut.body_a, cut.point_a), (-1.0, cut.body_b, cut.point_b)):
             vec = R[:, body] @ local
-            if cut.kind == "planar":
+            if cut.through_points:
                 vec = vec + p[:, body]
             side[sign] = (body, vec)
         if cut.kind == "planar":
             E = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])            # rows: I's x and z
             E = np.broadcast_to(E, (n, 2, 3))
-            pts.append(side[1.0][1])
+        elif cut.kind == "point":
+            E = np.broadcast_to(np.eye(3), (n, 3, 3))                   # rows: I's x, y, z
+        elif projectors is None:
+            e1, e2 = perp_basis(side[-1.0][1])
+            E = np.stack([e1, e2], axis=1)
         else:
-            if projectors is None:
-                e1, e2 = perp_basis(side[-1.0][1])
-                E = np.stack([e1, e2], axis=1)
-            else:
-                E = projectors[c]
-            pts.append(side[1.0][1])
+            E = projectors[c]
+        pts.append(side[1.0][1])
         projs.append(E)
         res[:, rows] = np.einsum("nij,nj->ni", E, side[1.0][1] - side[-1.0][1])
         for sign, (body, vec) in side.items():
@@ -116,8 +117,8 @@ def geometry(st: ModuleStructure, ch: Chain, q: np.ndarray, projectors=None) -> 
                     continue
                 if ch.kind[j] == REVOLUTE:
                     z = R[:, j, :, 2]
-                    d = np.cross(z, vec - p[:, j]) if cut.kind == "planar" else np.cross(z, vec)
-                elif cut.kind == "planar":
+                    d = np.cross(z, vec - p[:, j]) if cut.through_points else np.cross(z, vec)
+                elif cut.through_points:
                     d = R[:, j] @ ch.axis[j]
                 else:
                     continue
@@ -155,35 +156,35 @@ def bias(st: ModuleStructure, ch: Chain, geo: Geometry, qd: np.ndarray) -> np.nd
             vd = d * qd[:, k, None]
             ac[:, b] += 2.0 * np.cross(w[:, b], vd)
             v[:, b] += vd
-    m = 2 * len(st.cuts)
-    out = np.empty((n, m))
+    rows_of = cut_rows(st.cuts)
+    out = np.empty((n, sum(cut.rows for cut in st.cuts)))
     for c, cut in enumerate(st.cuts):
         acc = {}
         for sign, body, local in ((1.0, cut.body_a, cut.point_a), (-1.0, cut.body_b, cut.point_b)):
             r = geo.R[:, body] @ local
             wb, ab = w[:, body], al[:, body]
             a = np.cross(ab, r) + np.cross(wb, np.cross(wb, r))
-            if cut.kind == "planar":
+            if cut.through_points:
                 a = a + ac[:, body]
             acc[sign] = a
-        out[:, 2 * c:2 * c + 2] = np.einsum("nij,nj->ni", geo.projectors[c], acc[1.0] - acc[-1.0])
+        out[:, rows_of[c]] = np.einsum("nij,nj->ni", geo.projectors[c], acc[1.0] - acc[-1.0])
     return out
 
 
 def passive_blocks(st: ModuleStructure, ch: Chain):
     """Loops that can be solved one after another: [(rows, passive columns)] with each cut's
-    two rows depending only on its own two passive joints and those of earlier cuts, or None.
+    rows depending only on as many passive joints of its own and those of earlier cuts, or None.
     Column indices count passive coordinates (0 = first passive)."""
     k = len(st.active_joints)
     assigned, blocks = set(), []
-    for c, cut in enumerate(st.cuts):
+    for cut, rows in zip(st.cuts, cut_rows(st.cuts)):
         deps = {int(ch.coord[j]) - k for body in (cut.body_a, cut.body_b)
                 for j in ch.ancestors[body] if ch.coord[j] >= k}
         new = sorted(deps - assigned)
-        if len(new) != 2:
+        if len(new) != cut.rows:
             return None
         assigned.update(new)
-        blocks.append(([2 * c, 2 * c + 1], new))
+        blocks.append((list(range(rows.start, rows.stop)), new))
     return blocks if len(blocks) > 1 else None
 
 

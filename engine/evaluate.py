@@ -15,6 +15,7 @@ from .dynamics import DEFAULT_CHUNK, actuator_efforts, check_motion, evaluate_ch
 from .errors import MBMAPError
 from .kinematics import active_jacobian, body_poses, tool_pose, tree_jacobian
 from .model import PRISMATIC, Model
+from .structure import cut_force_width
 
 # name: (unit, description). "joint" units are rad/m per active joint (see Result.joint_units).
 RESULT_FIELDS = {
@@ -30,7 +31,7 @@ RESULT_FIELDS = {
     "qd_passive": ("joint/s", "passive joint velocities"),
     "qdd_passive": ("joint/s^2", "passive joint accelerations"),
     "pin_force": ("N", "cut-joint constraint force on side a from side b, (x, z) in the module "
-                       "input frame (axis cuts: constraint moment [N m])"),
+                       "input frame; point cuts (x, y, z); axis cuts: constraint moment [N m]"),
     "closure_residual": ("m", "largest loop-closure residual over the modules"),
     "closure_condition": ("", "largest passive-Jacobian condition number over the modules"),
     "interface_force": ("N", "force on each module from what it is mounted on, module input frame"),
@@ -50,6 +51,11 @@ RESULT_FIELDS = {
 }
 
 
+def pin_width(model: Model) -> int:
+    """Components per cut in `pin_force` (engine.structure.cut_force_width)."""
+    return cut_force_width(m.structure for m in model.modules)
+
+
 def result_shapes(model: Model, *, jacobian=False) -> dict:
     """Per-sample shape of every result array."""
     na, npas, nb, nm = model.n_active, model.n_passive, model.n_bodies, len(model.modules)
@@ -57,7 +63,7 @@ def result_shapes(model: Model, *, jacobian=False) -> dict:
     shapes = {"time": (), "q": (na,), "qd": (na,), "qdd": (na,), "effort": (na,),
               "effort_rigid": (na,), "effort_motor": (na,), "power": (na,),
               "q_passive": (npas,), "qd_passive": (npas,), "qdd_passive": (npas,),
-              "pin_force": (n_cut, 2), "closure_residual": (), "closure_condition": (),
+              "pin_force": (n_cut, pin_width(model)), "closure_residual": (), "closure_condition": (),
               "interface_force": (nm, 3), "interface_moment": (nm, 3),
               "joint_force": (nb, 3), "joint_moment": (nb, 3),
               "tool_position": (3,), "tool_rotation": (3, 3),
@@ -147,7 +153,7 @@ def iter_evaluate(model: Model, t, q, qd, qdd, base: BaseMotion | None = None, *
             "power": effort * qd[sl],
             "q_passive": q_tree[:, na:], "qd_passive": out["qd_tree"][:, na:],
             "qdd_passive": out["qdd_tree"][:, na:],
-            "pin_force": out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, 2),
+            "pin_force": out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, pin_width(model)),
             "closure_residual": (np.max([mc.residual for mc in closure.modules], axis=0)
                                  if closure is not None else np.zeros(n)),
             "closure_condition": (np.max([mc.condition for mc in closure.modules], axis=0)

@@ -18,6 +18,7 @@ import numpy as np
 from .errors import AssemblyError, ConditioningWarning, SingularityError
 from .model import Model, ModuleInfo
 from .planar_closure import closure_kernel
+from .structure import cut_force_width, cut_rows
 from .smallmat import condition_1norm, matmul, matvec
 
 NEWTON_TOL = 1e-12          # closure residual [m, or rad for axis cuts], scaled by module size
@@ -245,7 +246,7 @@ def cut_loads(closure: Closure, tau_tree: np.ndarray) -> None:
 def joint_reactions(model: Model, loads, motion, closure) -> dict:
     """Force and moment (n, nb, 3) on each body from its parent at the joint origin, in the
     joint frame, with the cut forces of closed loops applied (true pin loads); and the cut
-    forces `pin_force` (n, 2 · cuts)."""
+    forces `pin_force` (n, cuts · w), w = cut_force_width (shorter cuts padded with zeros)."""
     nb = model.n_bodies
     n = loads.tau.shape[1]
     f = np.zeros((n, nb, 3))
@@ -263,11 +264,11 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
         st = info.structure
         kernel = closure_kernel(st)
         geo = kernel.reaction_geometry(mc.q)
-        for c, cut in enumerate(st.cuts):
-            lam_I = np.einsum("nij,ni->nj", geo.projectors[c], mc.lam[:, 2 * c:2 * c + 2])
+        for c, (cut, rows) in enumerate(zip(st.cuts, cut_rows(st.cuts))):
+            lam_I = np.einsum("nij,ni->nj", geo.projectors[c], mc.lam[:, rows])
             for sign, body, local in ((1.0, cut.body_a, cut.point_a), (-1.0, cut.body_b, cut.point_b)):
                 for j in kernel.ch.ancestors[body]:
-                    if cut.kind == "planar":
+                    if cut.through_points:
                         df = -sign * lam_I
                         dn = -sign * np.cross(geo.cut_points[c] - geo.p[:, j], lam_I)
                     else:   # a constraint moment across the axis
@@ -277,5 +278,17 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
                     g = info.bodies[j]
                     f[:, g] += np.einsum("nij,nj->ni", RT, df)
                     m[:, g] += np.einsum("nij,nj->ni", RT, dn)
-    out["pin_force"] = np.concatenate([mc.lam for mc in closure.modules], axis=1)
+    out["pin_force"] = _padded_cut_forces(model, closure)
     return out
+
+
+def _padded_cut_forces(model: Model, closure: Closure) -> np.ndarray:
+    """The modules' cut forces (n, cuts · w), each cut's components padded to w."""
+    width = cut_force_width(info.structure for info in model.modules)
+    parts = []
+    for mc in closure.modules:
+        st = model.modules[mc.module].structure
+        for rows in cut_rows(st.cuts):
+            lam = mc.lam[:, rows]
+            parts.append(np.pad(lam, ((0, 0), (0, width - lam.shape[1]))))
+    return np.concatenate(parts, axis=1)

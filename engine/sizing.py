@@ -8,7 +8,7 @@ import numpy as np
 
 from . import measures
 from .dynamics import DEFAULT_CHUNK, inverse_dynamics
-from .evaluate import evaluate_chunks
+from .evaluate import evaluate_chunks, pin_width
 from .kinematics import active_jacobian, body_poses, tree_jacobian
 from .errors import MBMAPError
 from .model import Model
@@ -125,7 +125,7 @@ def trajectory_sizing(model: Model, t, q, qd, qdd, base=None, *, chunk=DEFAULT_C
     for sl, out, effort, _ in evaluate_chunks(model, t, q, qd, qdd, base, chunk=chunk,
                                               velocities=False):
         n = sl.stop - sl.start
-        acc.update(t[sl], effort, qd[sl], out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, 2),
+        acc.update(t[sl], effort, qd[sl], out.get("pin_force", np.zeros((n, 0))).reshape(n, -1, pin_width(model)),
                    out["f_in"], out["n_in"], joint_force=out["joint_force"])
         if manipulability:
             R, p = body_poses(model, out["q_tree"])

@@ -16,7 +16,7 @@ import numpy as np
 from .errors import ModelError, PhysicsWarning
 
 JOINT_KINDS = ("fixed", "revolute", "prismatic")
-CUT_KINDS = ("planar", "axis")
+CUT_KINDS = ("planar", "axis", "point")
 
 
 def _vec3(value, what: str) -> np.ndarray:
@@ -158,7 +158,10 @@ class Cut:
       module's plane, the input frame's x–z plane (two equations: x and z in frame I).
     - `axis`: the unit axes `point_a` and `point_b` (directions in each body's frame, through a
       common centre) coincide (two equations, across the axis).
-    The closure force λ of a planar cut is the force on body a from body b, (x, z) in frame I [N].
+    - `point`: the points `point_a` and `point_b` coincide in space (three equations: x, y, z
+      in frame I) — a ball joint cut open.
+    The closure force λ of a planar cut is the force on body a from body b, (x, z) in frame I
+    [N]; of a point cut, (x, y, z) in frame I [N].
     """
 
     name: str
@@ -173,6 +176,31 @@ class Cut:
             raise ModelError(f"cut '{self.name}': unknown kind '{self.kind}'")
         object.__setattr__(self, "point_a", _vec3(self.point_a, f"cut '{self.name}': point a"))
         object.__setattr__(self, "point_b", _vec3(self.point_b, f"cut '{self.name}': point b"))
+
+    @property
+    def rows(self) -> int:
+        """Number of closure equations (and cut-force components) of this cut."""
+        return 3 if self.kind == "point" else 2
+
+    @property
+    def through_points(self) -> bool:
+        """The cut joins points (planar, point) rather than axes through a common centre."""
+        return self.kind != "axis"
+
+
+def cut_rows(cuts) -> list[slice]:
+    """The rows of each cut in a module's stacked closure equations."""
+    out, start = [], 0
+    for cut in cuts:
+        out.append(slice(start, start + cut.rows))
+        start += cut.rows
+    return out
+
+
+def cut_force_width(structures) -> int:
+    """Components per cut in a model's `pin_force` result: 3 when any cut is a point cut,
+    else 2 (planar (x, z), axis moments); shorter cuts are padded with zeros."""
+    return 3 if any(c.kind == "point" for st in structures for c in st.cuts) else 2
 
 
 @dataclass(frozen=True)
@@ -211,7 +239,7 @@ class ModuleStructure:
             for b in (cut.body_a, cut.body_b):
                 if not 0 <= b < n_body:
                     raise ModelError(f"{where}: cut '{cut.name}' names body {b}, which does not exist")
-        n_eq = 2 * len(self.cuts)
+        n_eq = sum(cut.rows for cut in self.cuts)
         if n_eq != len(self.passive_joints):
             raise ModelError(f"{where}: {len(self.passive_joints)} passive joints but "
                              f"{n_eq} closure equations; a well-formed module has as many of each")

@@ -24,6 +24,7 @@ BUILTIN = {
     "five_bar": "mbmap.module_library.closed:FiveBar",
     "seven_bar": "mbmap.module_library.closed:SevenBar",
     "spherical_parallel": "mbmap.module_library.spherical:SphericalParallel",
+    "stewart_platform": "mbmap.module_library.stewart:StewartPlatform",
     "revolute": "mbmap.module_library.general:RevoluteJoint",
 }
 

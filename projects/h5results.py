@@ -89,6 +89,8 @@ def layout_from(shapes: dict, lab: dict, active_units: list, passive_units: list
     for name, shape in shapes.items():
         unit, description = RESULT_FIELDS[name]
         dims, axis_labels, which = _axes(name, lab)
+        if name == "pin_force" and shape[-1] == 3:      # a model with point (ball) cuts
+            axis_labels = [lab["cuts"], XYZ]
         attrs = {"unit": unit, "description": description, "dims": _strings(dims)}
         for key, labs in zip(("columns", "components", "subcomponents"), axis_labels):
             attrs[key] = _strings(labs)
