@@ -2,7 +2,7 @@
 side-by-side benchmarks (needs the optional `pin` package). Moving joints become Pinocchio RZ /
 prismatic joints with the same placements; massive fixed bodies are appended to their parent
 joint; massless fixed bodies are left out. `closed_route` is the independent per-sample route
-for planar closed loops: closure Newton on Pinocchio frame placements, frame Jacobians, tree
+for closed loops cut at planar or point (ball) joints: closure Newton on Pinocchio frame placements, frame Jacobians, tree
 RNEA and the virtual-work projection."""
 import numpy as np
 import pinocchio as pin
@@ -44,12 +44,14 @@ def to_pinocchio(model):
 
 
 def cut_frames(pm, model, jid, in_joint):
-    """Add a frame on each side of every planar cut; returns [(frame a, frame b, R_W_I)]."""
+    """Add a frame on each side of every planar or point cut; returns [(frame a, frame b, E)]
+    with E (rows, 3) the closure directions in the world frame: the module plane's x and z
+    (planar cuts), or x, y, z (point cuts)."""
     frames = []
     for info in model.modules:
         for cut in info.structure.cuts:
-            if cut.kind != "planar":
-                raise NotImplementedError("the Pinocchio route handles planar cuts only")
+            if cut.kind not in ("planar", "point"):
+                raise NotImplementedError("the Pinocchio route handles planar and point cuts only")
             ids = []
             for body, point in ((cut.body_a, cut.point_a), (cut.body_b, cut.point_b)):
                 g = info.bodies[body]
@@ -58,7 +60,8 @@ def cut_frames(pm, model, jid, in_joint):
                                                  pin.FrameType.OP_FRAME)))
             if info.input_body >= 0:
                 raise NotImplementedError("the Pinocchio route needs loops in modules on the base")
-            frames.append((ids[0], ids[1], model.base_rotation @ info.input_rotation))
+            R_W_I = model.base_rotation @ info.input_rotation
+            frames.append((ids[0], ids[1], R_W_I[:, [0, 2]].T if cut.kind == "planar" else np.eye(3)))
     return frames
 
 
@@ -82,8 +85,7 @@ def closed_route(model, q, qd, qdd, q_start):
         pin.updateFramePlacements(pm, pd)
         pin.computeJointJacobians(pm, pd, qt)
         r, J = [], []
-        for fa, fb, R in frames:
-            E = R[:, [0, 2]].T                      # the module plane's x and z, in W
+        for fa, fb, E in frames:
             r.append(E @ (pd.oMf[fa].translation - pd.oMf[fb].translation))
             J.append(E @ (pin.getFrameJacobian(pm, pd, fa, WORLD)[:3]
                           - pin.getFrameJacobian(pm, pd, fb, WORLD)[:3]))
@@ -102,9 +104,9 @@ def closed_route(model, q, qd, qdd, q_start):
         v[pas] = G @ v[act]
         pin.forwardKinematics(pm, pd, qt, v, np.zeros(nt))
         pin.updateFramePlacements(pm, pd)
-        bias = np.concatenate([R[:, [0, 2]].T @ (
+        bias = np.concatenate([E @ (
             pin.getFrameClassicalAcceleration(pm, pd, fa, WORLD).linear
-            - pin.getFrameClassicalAcceleration(pm, pd, fb, WORLD).linear) for fa, fb, R in frames])
+            - pin.getFrameClassicalAcceleration(pm, pd, fb, WORLD).linear) for fa, fb, E in frames])
         a = np.zeros(nt)
         a[act] = qdd[k][perm[act]]
         a[pas] = G @ a[act] - np.linalg.solve(J[:, pas], bias)
