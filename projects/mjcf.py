@@ -2,7 +2,9 @@
 with MBMAP's coordinates, explicit inertials, capsules along each body's drawn segments (no
 contacts), a motor on every active joint, and each closed loop's cut closed by an
 `<equality><connect>` constraint at the cut point (planar and axis cuts alike: for an axis cut,
-points one unit along both axes must meet). Gravity as in the robot."""
+points one unit along both axes must meet). Gravity as in the robot. A massless moving body
+(the cross of a universal joint, the inner links of a ball joint) gets a placeholder inertia
+of MASSLESS_PLACEHOLDER kg m² (and mass), which MuJoCo requires of every moving body."""
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
@@ -15,6 +17,9 @@ from mbmap.engine.kinematics import zero_placement
 
 from .atomic import atomic_path
 from .urdf import link_name
+
+
+MASSLESS_PLACEHOLDER = 1e-12     # [kg, kg m²]
 
 
 def _f(values) -> str:
@@ -50,6 +55,8 @@ def to_mjcf(model: Model, name: str = "robot", *, timestep: float = 1e-3) -> str
                 attrs["range"] = _f([lo, hi])
             ET.SubElement(body, "joint", **attrs)
         I = model.inertia[b]
+        if model.kind[b] != FIXED and model.mass[b] == 0 and not np.any(I):
+            I = np.eye(3) * MASSLESS_PLACEHOLDER      # MuJoCo refuses massless moving bodies
         if model.mass[b] > 0 or np.any(I):
             ET.SubElement(body, "inertial", pos=_f(model.com[b]), mass=f"{max(model.mass[b], 1e-12):.17g}",
                           fullinertia=_f([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]))

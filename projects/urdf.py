@@ -122,7 +122,7 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
             for side, body, point in (("a", cut.body_a, cut.point_a), ("b", cut.body_b, cut.point_b)):
                 frame = link_name(f"{info.name}/cut_{cut.name}_{side}")
                 g = info.bodies[body]
-                if cut.kind == "planar":
+                if cut.through_points:
                     _fixed(robot, frame, links[g], point, np.eye(3))
                 else:       # a frame at the body origin (the centre) with z along the axis
                     z = np.asarray(point, float)
@@ -142,6 +142,8 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
                 "meaning": ("the origins of frame_a and frame_b coincide in the module plane "
                             "(the plane through the module input frame normal to its y axis)"
                             if cut.kind == "planar" else
+                            "the origins of frame_a and frame_b coincide (a ball joint)"
+                            if cut.kind == "point" else
                             "the z axes of frame_a and frame_b coincide (both through the centre)"),
                 "module_plane": plane,
                 "passive_joints": [f"{links[model.coord_body[i]]}_joint" for i in info.passive]})

@@ -204,11 +204,11 @@ class RobotView(QWidget):
             frames.setData(pos=seg, color=col)
 
     def _pin_points(self, R, p):
-        """World positions of the planar loop cuts (where each closed loop is cut)."""
+        """World positions of the planar and ball-joint loop cuts (where each loop is cut)."""
         pts = []
         for info in self.model.modules:
             for cut in info.structure.cuts:
-                if cut.kind == "planar":
+                if cut.through_points:
                     b = info.bodies[cut.body_a]
                     pts.append(p[b] + R[b] @ cut.point_a)
         return np.array(pts)

@@ -95,3 +95,26 @@ def test_cli_exports_mjcf(tmp_path):
     out = tmp_path / "arm.xml"
     assert main(["export", str(project), "--mjcf", str(out)]) == 0
     assert mujoco.MjModel.from_xml_path(str(out)).neq == 2
+
+
+def test_stewart_platform_exports_ball_connects_that_hold_at_the_loop_solution():
+    """Gough–Stewart platform: five `connect` equalities (one per ball cut) whose two sites
+    coincide (1e-10 m) when MuJoCo is put at MBMAP's loop solution, and its mass matrix of the
+    open tree equals MBMAP's (1e-9 relative)."""
+    model = RobotSpec.from_sequence("11").build()
+    mm, md, qadr, vadr = load(model, "hexapod")
+    assert mm.neq == 5
+    t = np.linspace(0.0, 1.0, 4)
+    q = np.column_stack([0.02 * np.sin((i + 2) * t) for i in range(6)])
+    out = evaluate_chunk(model, q, 0 * q, 0 * q, None, reactions=False)
+    M_tree = tree_mass_matrix(model, out["q_tree"])
+    for k in range(len(t)):
+        md.qpos[qadr] = out["q_tree"][k]
+        mujoco.mj_forward(mm, md)
+        for e in range(mm.neq):
+            name = mm.equality(e).name
+            gap = md.site(f"{name}_a").xpos - md.site(f"{name}_b").xpos
+            assert np.abs(gap).max() <= 1e-10
+        M = np.zeros((mm.nv, mm.nv))
+        mujoco.mj_fullM(mm, md, M)
+        assert np.allclose(M[np.ix_(vadr, vadr)], M_tree[k], atol=1e-9 * np.abs(M_tree).max())

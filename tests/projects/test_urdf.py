@@ -121,3 +121,26 @@ def test_cli_exports_urdf(tmp_path):
     assert main(["export", str(project), "--urdf", str(out)]) == 0
     assert out.exists() and (tmp_path / "arm.urdf.loops.json").exists()
     pin.buildModelFromUrdf(str(out))
+
+
+def test_stewart_platform_ball_cuts_meet_in_space(tmp_path):
+    """Gough–Stewart platform on a base joint: the five ball cuts export as point loops whose two
+    frames coincide in space at MBMAP's loop solution (1e-10 m)."""
+    from mbmap.module_library import RobotSpec
+    model = RobotSpec.from_sequence("2 11").build()
+    path = tmp_path / "hexapod.urdf"
+    export_urdf(model, path, "hexapod")
+    loops = json.loads((tmp_path / "hexapod.urdf.loops.json").read_text())
+    assert [(c["cut"], c["kind"]) for c in loops["cuts"]] == [(f"ball{i}", "point") for i in range(2, 7)]
+    assert len(loops["cuts"][0]["passive_joints"]) == 15
+    pm, q_of, _, _ = load(path, model)
+    pd = pm.createData()
+    t = np.linspace(0.0, 1.0, 5)
+    q = np.column_stack([0.5 * t] + [0.02 * np.sin((i + 2) * t) for i in range(6)])
+    out = evaluate_chunk(model, q, 0 * q, 0 * q, None, reactions=False)
+    for k in range(len(t)):
+        pin.forwardKinematics(pm, pd, q_of(out["q_tree"][k]))
+        pin.updateFramePlacements(pm, pd)
+        for c in loops["cuts"]:
+            gap = frame_pose(pm, pd, c["frame_a"]).translation - frame_pose(pm, pd, c["frame_b"]).translation
+            assert np.abs(gap).max() <= 1e-10
