@@ -12,6 +12,7 @@ from mbmap.engine.rotations import euler_xyz_from_matrix, rot_x, rot_z
 from .robot import ModuleSpec, RobotSpec
 from .schema import body_values
 from .serial import R_ARM_OUT, R_ELBOW
+from .stewart import StewartPlatform
 
 # PUMA 560, standard DH with the Corke & Armstrong-Helouvry mass properties (as published; COM
 # and inertia about the COM in each link's distal frame). a, d [m], alpha [rad], m [kg].
@@ -122,5 +123,14 @@ def five_bar_arm() -> RobotSpec:
                      name="five-bar arm")
 
 
+def arm_with_hexapod() -> RobotSpec:
+    """A serial arm carrying a micro-manipulator-sized Gough–Stewart platform as its
+    fine-positioning stage (2 3 11): the arm places the stage, the six legs trim the pose."""
+    return RobotSpec((ModuleSpec("base_revolute", {"h_j": 0.3, "h_out": 0.05}),
+                      ModuleSpec("elbow_revolute"),
+                      ModuleSpec("stewart_platform", StewartPlatform.presets["micro-manipulator"])),
+                     name="arm with a hexapod fine-positioning stage")
+
+
 EXAMPLES = {"t3_776": t3_776, "puma560": puma560_from_dh, "scara": scara,
-            "five_bar_arm": five_bar_arm}
+            "five_bar_arm": five_bar_arm, "arm_with_hexapod": arm_with_hexapod}

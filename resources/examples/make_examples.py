@@ -1,13 +1,13 @@
 """Build the example project files of resources/examples from module_library.catalog.EXAMPLES:
 
-    t3_776.h5  puma560.h5  scara.h5  five_bar_arm.h5
+    t3_776.h5  puma560.h5  scara.h5  five_bar_arm.h5  arm_with_hexapod.h5
 
 Each holds the robot, its default trajectory "default" (a sinusoidal swing of every active joint
 between 30 % and 70 % of its range and back, 2 s) sampled at 100 Hz to keep the file small, a
 rest-to-rest quintic "reach" over the same span, and the results of both; t3_776.h5 also holds
 the finished design sweep of t3_776_sweep.json (evaluated serially). Run from anywhere:
 
-    python resources/examples/make_examples.py [--out DIR] [--rate HZ]
+    python resources/examples/make_examples.py [--out DIR] [--rate HZ] [NAME ...]
 
 Re-runnable: every file is rebuilt and replaced atomically; the output is deterministic but for
 the creation times recorded in the files.
@@ -54,8 +54,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="Build the example project files.")
     ap.add_argument("--out", default=HERE, help="output directory (default: this script's)")
     ap.add_argument("--rate", type=float, default=RATE, help="sample rate [Hz]")
+    ap.add_argument("names", nargs="*", help="examples to build (default: all)")
     args = ap.parse_args(argv)
-    for name in EXAMPLES:
+    for name in args.names or EXAMPLES:
         path = build(name, args.out, args.rate)
         print(f"{path}: {os.path.getsize(path) / 1e6:.2f} MB")
     return 0
