@@ -62,7 +62,7 @@ def curves(result) -> list[Curve]:
         pf = a["pin_force"][:, c]
         out.append(Curve(f"pin/{name}/|F|", "Pin forces", f"{short_label(name)} |F|", "N",
                          np.linalg.norm(pf, axis=1)))
-        for k, axis in enumerate("xz"):
+        for k, axis in enumerate("xz" if pf.shape[1] == 2 else "xyz"):     # xyz: ball cuts
             out.append(Curve(f"pin/{name}/{axis}", "Pin forces", f"{short_label(name)} {axis}", "N",
                              pf[:, k]))
     for field, group, unit in (("interface_force", "Interface forces", "N"),

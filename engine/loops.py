@@ -283,12 +283,16 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
 
 
 def _padded_cut_forces(model: Model, closure: Closure) -> np.ndarray:
-    """The modules' cut forces (n, cuts · w), each cut's components padded to w."""
+    """The modules' cut forces (n, cuts · w). With w = 3 (a model with ball cuts) a planar
+    cut's (x, z) becomes (x, 0, z) in frame I, an axis cut's two moments get a zero third."""
     width = cut_force_width(info.structure for info in model.modules)
     parts = []
     for mc in closure.modules:
         st = model.modules[mc.module].structure
-        for rows in cut_rows(st.cuts):
+        for cut, rows in zip(st.cuts, cut_rows(st.cuts)):
             lam = mc.lam[:, rows]
-            parts.append(np.pad(lam, ((0, 0), (0, width - lam.shape[1]))))
+            if width > lam.shape[1]:
+                at = 1 if cut.kind == "planar" else lam.shape[1]
+                lam = np.insert(lam, at, 0.0, axis=1)
+            parts.append(lam)
     return np.concatenate(parts, axis=1)

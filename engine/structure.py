@@ -198,8 +198,9 @@ def cut_rows(cuts) -> list[slice]:
 
 
 def cut_force_width(structures) -> int:
-    """Components per cut in a model's `pin_force` result: 3 when any cut is a point cut,
-    else 2 (planar (x, z), axis moments); shorter cuts are padded with zeros."""
+    """Components per cut in a model's `pin_force` result: 3 when any cut is a point cut
+    ((x, y, z) in the module input frame; planar cuts then read (x, 0, z)), else 2 (planar
+    (x, z), axis moments)."""
     return 3 if any(c.kind == "point" for st in structures for c in st.cuts) else 2
 
 

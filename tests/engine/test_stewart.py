@@ -159,3 +159,18 @@ def test_platform_turned_into_the_singular_pose_names_the_time():
     with pytest.warns(ConditioningWarning, match=r"1_stewart_platform.*singular.*t = 0\.9 s"):
         evaluate(model, t, q, 0 * q, 0 * q)
 
+
+
+def test_planar_and_ball_cuts_in_one_robot_share_xyz_pin_forces():
+    """A five-bar on a Stewart platform held at home: the five-bar's (x, z) cut force reads
+    (x, 0, z), equal to its value in a robot without ball cuts (1e-9 relative)."""
+    t = np.linspace(0.0, 1.0, 5)
+    alone = RobotSpec.from_sequence("7").build()
+    mixed = RobotSpec.from_sequence("11 7").build()
+    q = np.zeros((5, 8))
+    q[:, 6:] = 0.2 * np.sin(3 * t)[:, None]
+    ref = evaluate(alone, t, q[:, 6:], 0 * q[:, 6:], 0 * q[:, 6:])["pin_force"]
+    got = evaluate(mixed, t, q, 0 * q, 0 * q)["pin_force"]
+    assert got.shape == (5, 6, 3)
+    assert np.abs(got[:, 5, 1]).max() == 0.0
+    assert np.abs(got[:, 5, [0, 2]] - ref[:, 0]).max() <= 1e-9 * np.abs(ref).max()
