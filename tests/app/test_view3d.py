@@ -53,3 +53,22 @@ def test_view_updates_live_with_parameters(make_window, wait_shown):
     w.insert_module("wrist")
     wait_shown(w)
     assert len(w.view3d._meshes) > n
+
+
+@needs_gl
+def test_stewart_platform_draws_every_leg_and_its_ball_cuts(make_window):
+    """Six cylinders, six pistons and the platform are drawn; the five cut balls sit at the
+    platform joints of legs 2–6 (the drawn pins at the result's piston tips, float32: 1e-6 m)."""
+    w = make_window(RobotSpec.from_sequence("11"))
+    v = w.view3d
+    drawn = {w.outcome.model.body_names[b] for _, b, _ in v._meshes}
+    for i in range(1, 7):
+        assert {f"1_stewart_platform/cylinder {i}", f"1_stewart_platform/piston {i}"} <= drawn
+    assert "1_stewart_platform/platform" in drawn
+    res = w.outcome.result
+    k = v.index
+    pins = v._extra["pins"].pos
+    assert pins.shape == (5, 3)
+    names = list(w.outcome.model.body_names)
+    pistons = [names.index(f"1_stewart_platform/piston {i}") for i in range(2, 7)]
+    assert np.abs(pins - res["body_position"][k, pistons]).max() <= 1e-6    # float32 drawing
