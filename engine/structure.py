@@ -212,6 +212,8 @@ class ModuleStructure:
     assembly mode, used to start the loop-closure Newton iteration for every sample at once.
     `home`: (q_active (n_a,), q_passive (n_p,)), one assembled pose in the documented assembly
     mode; modules without an assembly guess are solved by continuation from it.
+    `redundant`: indices of passive joints that are actuated too (redundant actuation: they
+    move as the loops make them, and share the load, engine.redundant).
     """
 
     name: str
@@ -221,6 +223,7 @@ class ModuleStructure:
     cuts: tuple = ()
     assembly_guess: Callable | None = None
     home: tuple | None = None
+    redundant: tuple = ()
 
     def __post_init__(self):
         object.__setattr__(self, "bodies", tuple(self.bodies))
@@ -240,6 +243,10 @@ class ModuleStructure:
             for b in (cut.body_a, cut.body_b):
                 if not 0 <= b < n_body:
                     raise ModelError(f"{where}: cut '{cut.name}' names body {b}, which does not exist")
+        passive = self.passive_joints
+        for k in self.redundant:
+            if k not in passive:
+                raise ModelError(f"{where}: redundant actuator {k} is not a passive moving joint")
         n_eq = sum(cut.rows for cut in self.cuts)
         if n_eq != len(self.passive_joints):
             raise ModelError(f"{where}: {len(self.passive_joints)} passive joints but "

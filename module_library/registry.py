@@ -25,6 +25,7 @@ BUILTIN = {
     "seven_bar": "mbmap.module_library.closed:SevenBar",
     "spherical_parallel": "mbmap.module_library.spherical:SphericalParallel",
     "stewart_platform": "mbmap.module_library.stewart:StewartPlatform",
+    "four_leg_shoulder": "mbmap.module_library.spherical4:FourLeggedShoulder",
     "revolute": "mbmap.module_library.general:RevoluteJoint",
 }
 

@@ -10,7 +10,8 @@ from mbmap.module_library.catalog import t3_776
 CHAINS = {"constant_link": "2 0 3", "prismatic": "1 3", "base_revolute": "2 3",
           "elbow_revolute": "3 3", "knuckle": "2 4", "wrist": "2 5",
           "parallel_elbow": "2 6 5", "five_bar": "2 7", "seven_bar": "2 8 5",
-          "spherical_parallel": "2 9", "stewart_platform": "2 11"}
+          "spherical_parallel": "2 9", "stewart_platform": "2 11",
+          "four_leg_shoulder": "2 12"}
 
 
 def robot(name: str) -> RobotSpec:

@@ -136,7 +136,7 @@ def test_parallelogram_five_bar_closed_form():
 
 
 @pytest.mark.parametrize("name", ["parallel_elbow", "five_bar", "seven_bar", "spherical_parallel",
-                                  "stewart_platform", "t3_776"])
+                                  "stewart_platform", "four_leg_shoulder", "t3_776"])
 def test_forward_dynamics_consistency(name):
     """M⁻¹ (tau − h) from the engine returns the commanded accelerations; 1e-8 relative."""
     rng = np.random.default_rng(7)

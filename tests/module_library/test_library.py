@@ -18,7 +18,7 @@ SEED_ORDER = ["constant_link", "prismatic", "base_revolute", "elbow_revolute", "
 
 def test_numbers_and_names():
     types = all_types()
-    assert list(types) == SEED_ORDER + ["revolute", "stewart_platform"]   # the seed's 0-9, then ours
+    assert list(types) == SEED_ORDER + ["revolute", "stewart_platform", "four_leg_shoulder"]   # the seed's 0-9, then ours
     for number, name in enumerate(SEED_ORDER):
         assert lookup(number) is lookup(name) is lookup(str(number)) is types[name]
         assert types[name].number == number
