@@ -118,19 +118,33 @@ def share_efforts(model: Model, t, q, qd, qdd, base=None, *, weights=None, faile
     (mode "free", its friction = (Coulomb [N m or N], viscous [N m s or N s])) or locked
     (mode "locked")."""
     names, _ = actuators(model)
-    if weights is not None and (len(weights) != len(names) or np.any(np.asarray(weights) <= 0)):
-        raise MBMAPError(f"actuator weights: give {len(names)} positive numbers "
-                         f"({', '.join(names)})")
     if isinstance(failed, str):
         if failed not in names:
             raise MBMAPError(f"no actuator '{failed}' (actuators: {', '.join(names)})")
         failed = names.index(failed)
+    terms = _trajectory_terms(model, t, q, qd, qdd, base, chunk)
+    return _distribute(names, np.asarray(t, float), terms, weights, failed, mode, friction)
+
+
+def single_failures(model: Model, t, q, qd, qdd, base=None, *, weights=None, mode="free",
+                    friction=(0.0, 0.0), chunk=DEFAULT_CHUNK) -> list:
+    """share_efforts with each actuator failed in turn (one trajectory evaluation for all)."""
+    names, _ = actuators(model)
+    terms = _trajectory_terms(model, t, q, qd, qdd, base, chunk)
+    t = np.asarray(t, float)
+    return [_distribute(names, t, terms, weights, f, mode, friction) for f in range(len(names))]
+
+
+def _distribute(names, t, terms, weights, failed, mode, friction) -> ActuatorShare:
+    if weights is not None and (len(weights) != len(names) or np.any(np.asarray(weights) <= 0)):
+        raise MBMAPError(f"actuator weights: give {len(names)} positive numbers "
+                         f"({', '.join(names)})")
     if mode not in ("free", "locked"):
         raise MBMAPError(f"failure mode '{mode}': expected 'free' or 'locked'")
-    t = np.asarray(t, float)
-    tau, S, pos, vel = _trajectory_terms(model, t, q, qd, qdd, base, chunk)
+    tau, S, pos, vel = terms
+    n_active = tau.shape[1]
     u = minimum_norm(S, tau, weights)
-    N = null_space(S, model.n_active)
+    N = null_space(S, n_active)
     share = ActuatorShare(names, u, vel, pos, N, failed, carried_until=len(t))
     if failed is None:
         return share

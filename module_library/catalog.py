@@ -12,6 +12,7 @@ from mbmap.engine.rotations import euler_xyz_from_matrix, rot_x, rot_z
 from .robot import ModuleSpec, RobotSpec
 from .schema import body_values
 from .serial import R_ARM_OUT, R_ELBOW
+from .spherical4 import FourLeggedShoulder
 from .stewart import StewartPlatform
 
 # PUMA 560, standard DH with the Corke & Armstrong-Helouvry mass properties (as published; COM
@@ -132,5 +133,15 @@ def arm_with_hexapod() -> RobotSpec:
                      name="arm with a hexapod fine-positioning stage")
 
 
+def fault_tolerant_arm() -> RobotSpec:
+    """A base turn, the four-legged shoulder sized for a 10 kg arm, an elbow and a wrist
+    (2 12 3 5): any one shoulder actuator can fail and the arm still moves."""
+    return RobotSpec((ModuleSpec("base_revolute"),
+                      ModuleSpec("four_leg_shoulder", FourLeggedShoulder.presets["10 kg arm"]),
+                      ModuleSpec("elbow_revolute"), ModuleSpec("wrist")),
+                     name="fault-tolerant arm (four-legged shoulder)")
+
+
 EXAMPLES = {"t3_776": t3_776, "puma560": puma560_from_dh, "scara": scara,
-            "five_bar_arm": five_bar_arm, "arm_with_hexapod": arm_with_hexapod}
+            "five_bar_arm": five_bar_arm, "arm_with_hexapod": arm_with_hexapod,
+            "fault_tolerant_arm": fault_tolerant_arm}

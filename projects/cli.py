@@ -20,7 +20,7 @@ import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
-from . import cli_size
+from . import cli_failure, cli_size
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -119,6 +119,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="effort limits per active joint [N m or N]: the payload capacity over "
                    "the trajectory's poses")
     s.add_argument("--trajectory", "-t", default="default", metavar="NAME")
+    cli_failure.add_arguments(s)        # --actuator-failure (projects.cli_failure)
     s.set_defaults(func=_cmd_analyze)
 
     cli_size.add_parser(sub)            # mbmap size: actuator selection (projects.cli_size)
@@ -347,8 +348,11 @@ def _cmd_simulate(args) -> int:
 
 def _cmd_analyze(args) -> int:
     from . import analysis_store
+    if args.actuator_failure:
+        return cli_failure.run(args)
     if args.reach is None and args.payload_limits is None:
-        raise MBMAPError("mbmap analyze: give --reach N and/or --payload-limits E1,E2,...")
+        raise MBMAPError("mbmap analyze: give --reach N, --payload-limits E1,E2,... "
+                         "or --actuator-failure")
     if args.reach is not None:
         if args.reach < 1:
             raise MBMAPError(f"--reach: needs at least 1 sample, got {args.reach}")

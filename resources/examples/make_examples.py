@@ -1,6 +1,7 @@
 """Build the example project files of resources/examples from module_library.catalog.EXAMPLES:
 
     t3_776.h5  puma560.h5  scara.h5  five_bar_arm.h5  arm_with_hexapod.h5
+    fault_tolerant_arm.h5
 
 Each holds the robot, its default trajectory "default" (a sinusoidal swing of every active joint
 between 30 % and 70 % of its range and back, 2 s) sampled at 100 Hz to keep the file small, a
