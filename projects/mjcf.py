@@ -1,6 +1,6 @@
 """Export a robot to MJCF (MuJoCo): nested bodies with MBMAP's frames, hinge and slide joints
 with MBMAP's coordinates, explicit inertials, capsules along each body's drawn segments (no
-contacts), a motor on every active joint, and each closed loop's cut closed by an
+contacts), a motor on every active joint and redundantly actuated joint, and each closed loop's cut closed by an
 `<equality><connect>` constraint at the cut point (planar and axis cuts alike: for an axis cut,
 points one unit along both axes must meet). Gravity as in the robot. A massless moving body
 (the cross of a universal joint, the inner links of a ball joint) gets a placeholder inertia
@@ -80,6 +80,10 @@ def to_mjcf(model: Model, name: str = "robot", *, timestep: float = 1e-3) -> str
     for i in range(model.n_active):
         b = model.coord_body[i]
         ET.SubElement(actuators, "motor", name=f"{names[b]}_motor", joint=f"{names[b]}_joint")
+    for info in model.modules:                       # redundant actuators (engine.redundant)
+        for k in info.structure.redundant:
+            b = info.bodies[k]
+            ET.SubElement(actuators, "motor", name=f"{names[b]}_motor", joint=f"{names[b]}_joint")
     ET.indent(root)
     return ET.tostring(root, encoding="unicode") + "\n"
 

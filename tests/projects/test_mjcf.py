@@ -118,3 +118,14 @@ def test_stewart_platform_exports_ball_connects_that_hold_at_the_loop_solution()
         M = np.zeros((mm.nv, mm.nv))
         mujoco.mj_fullM(mm, md, M)
         assert np.allclose(M[np.ix_(vadr, vadr)], M_tree[k], atol=1e-9 * np.abs(M_tree).max())
+
+
+def test_four_legged_shoulder_exports_four_motors_and_three_loops():
+    """The redundant fourth base joint gets a motor too; legs 2–4 close by three equalities.
+    (Read as XML: the arc links' default inertia, thin arcs of point masses, sits on MuJoCo's
+    A + B >= C bound, as module 9's does.)"""
+    import xml.etree.ElementTree as ET
+    root = ET.fromstring(to_mjcf(RobotSpec.from_sequence("12").build(), "shoulder"))
+    motors = [m.get("joint") for m in root.iter("motor")]
+    assert motors == [f"1_four_leg_shoulder__proximal_{i}_joint" for i in range(1, 5)]
+    assert len(list(root.iter("connect"))) == 3
