@@ -22,7 +22,9 @@ only when the platform turns 90° against leg 1, far beyond a real ball joint's 
 legs 2–6 are cut open at their platform balls and closed by point coincidence (three equations
 each): 15 passive joints, 15 closure equations. Carrying the platform by leg 1 rather than by
 a massless 6-DOF virtual chain keeps every tree body a physical one (no extra 6 coordinates
-and no zero-mass chain to condition). The loops are solved by continuation from the home pose.
+and no zero-mass chain to condition). The loops start from `forward_kinematics` (Newton on the
+six leg lengths in pose space from the home pose, batched: the home branch) and the passive
+angles of that pose (`passive_angles`); the engine's closure Newton then polishes them.
 """
 from __future__ import annotations
 
@@ -70,6 +72,72 @@ def leg_lengths(v, R, p) -> np.ndarray:
     B, P = joint_circles(v)
     tips = np.einsum("nij,lj->nli", R, P) + p[:, None, :]
     return np.linalg.norm(tips - B[None], axis=2)
+
+
+FK_ITERATIONS = 12
+FK_STEP_LIMIT = 0.2      # largest platform change per iteration [m or rad]: stays on the home branch
+
+
+def _rotate(R, w):
+    """exp([w]×) R for rotation vectors w (N, 3) [rad] (Rodrigues), R (N, 3, 3)."""
+    angle = np.linalg.norm(w, axis=1)
+    k = w / np.where(angle > 0, angle, 1.0)[:, None]
+    K = np.zeros((len(w), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -k[:, 2], k[:, 1], -k[:, 0]
+    K = K - K.transpose(0, 2, 1)
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    return (np.eye(3) + s * K + (1 - c) * (K @ K)) @ R
+
+
+def forward_kinematics(v, lengths) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Platform poses R (N, 3, 3), p (N, 3) in frame I from leg lengths (N, 6) [m], every
+    sample by Newton on the six leg equations from the home pose (so on its branch), batched;
+    and the largest leg-length error (N,) [m] left (≈ 1e-15 where the legs assemble)."""
+    B, P = joint_circles(v)
+    n = len(lengths)
+    R = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+    p = np.tile([0.0, 0.0, v["h"]], (n, 1))
+    for _ in range(FK_ITERATIONS):
+        arm = np.einsum("nij,lj->nli", R, P)                      # R P_i (N, 6, 3)
+        leg = arm + p[:, None] - B[None]
+        L = np.linalg.norm(leg, axis=2)
+        err = L - lengths
+        s = leg / L[..., None]
+        J = np.concatenate([s, np.cross(arm, s)], axis=2)          # dL = J [dp; dθ]
+        step = np.linalg.solve(J, -err[..., None])[..., 0]
+        step = np.nan_to_num(step) / np.maximum(1.0, np.nan_to_num(np.abs(step)).max(axis=1, keepdims=True) / FK_STEP_LIMIT)
+        p = p + step[:, :3]
+        R = _rotate(R, step[:, 3:])
+    return R, p, np.abs(leg_lengths(v, R, p) - lengths).max(axis=1)
+
+
+def passive_angles(v, R, p) -> np.ndarray:
+    """The module's passive joint angles (N, 15) that put the platform at R (N, 3, 3), p (N, 3):
+    per leg its universal joint from the leg direction, and leg 1's ball from the platform
+    rotation (a Z-X-Y decomposition), in the structure's passive order."""
+    B, P_home, L0 = home_legs(v)
+    _, P = joint_circles(v)
+    tips = np.einsum("nij,lj->nli", R, P) + p[:, None]
+    out = []
+    for i in range(6):
+        R1 = _first_universal_rotation((P_home[i] - B[i]) / L0[i])
+        d = (tips[:, i] - B[i]) @ R1                                  # leg direction in joint U_a
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        qa, qb = np.arctan2(d[:, 1], d[:, 0]), np.arcsin(np.clip(d[:, 2], -1.0, 1.0))
+        out += [qa, qb]
+        if i == 0:
+            R_piston = R1 @ _rz(qa) @ R_U2 @ _rz(qb) @ R_LEG
+            R_home = R1 @ R_U2 @ R_LEG @ R_S2 @ R_S3
+            M = R_piston.transpose(0, 2, 1) @ R @ R_home @ (R_S2 @ R_S3).T   # Rz(s1) Rx(s2) Ry(s3)
+            out += [np.arctan2(-M[:, 0, 1], M[:, 1, 1]), np.arcsin(np.clip(M[:, 2, 1], -1.0, 1.0)),
+                    np.arctan2(-M[:, 2, 0], M[:, 2, 2])]
+    return np.stack(out, axis=1)
+
+
+def _rz(a):
+    """Rotations about z by angles a (N,) -> (N, 3, 3)."""
+    c, s, z, o = np.cos(a), np.sin(a), np.zeros_like(a), np.ones_like(a)
+    return np.stack([c, -s, z, s, c, z, z, z, o], axis=1).reshape(-1, 3, 3)
 
 
 def _first_universal_rotation(d) -> np.ndarray:
@@ -152,4 +220,9 @@ class StewartPlatform(ModuleType):
                 cuts.append(Cut(f"ball{i + 1}", "point", base + 2, (0, 0, 0), 6, P_plat[i]))
         home = (np.zeros(6), np.zeros(15))
         output = Frame(6, (0.0, 0.0, v["L_out"]), np.eye(3))
-        return ModuleStructure(name, bodies, joints, output, cuts, home=home)
+
+        def guess(qa):
+            R, p, _ = forward_kinematics(v, qa + L0)
+            return passive_angles(v, R, p)
+
+        return ModuleStructure(name, bodies, joints, output, cuts, guess, home=home)
