@@ -13,8 +13,8 @@ from mbmap.projects.sweep_store import read_sweep
 
 @pytest.mark.parametrize("modules, parameter, values", [
     ("11", "r_base", [0.12, 0.15, 0.18]),
-    ("2 12", "platform_mass", [1.0, 1.5, 2.5]),
-], ids=["stewart r_base", "shoulder platform_mass"])
+    ("2 12", "platform_com_z", [0.01, 0.03, 0.05]),
+], ids=["stewart r_base", "shoulder platform_com_z"])
 def test_sweep_over_a_parallel_module_parameter(tmp_path, modules, parameter, values):
     path = tmp_path / "p.h5"
     assert main(["new", str(path), "--modules", modules, "-q"]) == 0
@@ -32,4 +32,4 @@ def test_sweep_over_a_parallel_module_parameter(tmp_path, modules, parameter, va
         traj = project.trajectories["default"].generate(model)
         fig = sizing_figures(evaluate(model, traj.t, traj.q, traj.qd, traj.qdd))
         assert table.figure("peak_effort")[i] == pytest.approx(fig["peak_effort"].max(), rel=1e-12)
-    assert len(set(np.round(table.figure("peak_effort"), 9))) == 3      # the parameter matters
+    assert len(set(np.round(table.figure("peak_pin_force"), 9))) == 3   # the parameter matters
