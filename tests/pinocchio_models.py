@@ -2,7 +2,7 @@
 side-by-side benchmarks (needs the optional `pin` package). Moving joints become Pinocchio RZ /
 prismatic joints with the same placements; massive fixed bodies are appended to their parent
 joint; massless fixed bodies are left out. `closed_route` is the independent per-sample route
-for closed loops cut at planar or point (ball) joints: closure Newton on Pinocchio frame placements, frame Jacobians, tree
+for closed loops cut at planar, point (ball) or axis joints: closure Newton on Pinocchio frame placements, frame Jacobians, tree
 RNEA and the virtual-work projection."""
 import numpy as np
 import pinocchio as pin
@@ -44,25 +44,44 @@ def to_pinocchio(model):
 
 
 def cut_frames(pm, model, jid, in_joint):
-    """Add a frame on each side of every planar or point cut; returns [(frame a, frame b, E)]
-    with E (rows, 3) the closure directions in the world frame: the module plane's x and z
-    (planar cuts), or x, y, z (point cuts)."""
+    """Add a frame on each side of every cut; returns [(frame a, frame b, E)] with E (rows, 3)
+    the closure directions in the world frame: the module plane's x and z (planar cuts), x, y,
+    z (point cuts), or None for an axis cut (its frames' z axes, through the centre, meet;
+    the directions across side b's axis are taken at each pose)."""
     frames = []
     for info in model.modules:
         for cut in info.structure.cuts:
-            if cut.kind not in ("planar", "point"):
-                raise NotImplementedError("the Pinocchio route handles planar and point cuts only")
             ids = []
             for body, point in ((cut.body_a, cut.point_a), (cut.body_b, cut.point_b)):
                 g = info.bodies[body]
+                place = (pin.SE3(_z_along(point), np.zeros(3)) if cut.kind == "axis"
+                         else pin.SE3(np.eye(3), point))
                 ids.append(pm.addFrame(pin.Frame(f"{info.name}/{cut.name}/{len(ids)}", jid[g], 0,
-                                                 in_joint[g] * pin.SE3(np.eye(3), point),
-                                                 pin.FrameType.OP_FRAME)))
+                                                 in_joint[g] * place, pin.FrameType.OP_FRAME)))
             if info.input_body >= 0:
                 raise NotImplementedError("the Pinocchio route needs loops in modules on the base")
             R_W_I = model.base_rotation @ info.input_rotation
-            frames.append((ids[0], ids[1], R_W_I[:, [0, 2]].T if cut.kind == "planar" else np.eye(3)))
+            E = {"planar": R_W_I[:, [0, 2]].T, "point": np.eye(3), "axis": None}[cut.kind]
+            frames.append((ids[0], ids[1], E))
     return frames
+
+
+def _z_along(axis):
+    """A rotation whose z column is the unit vector `axis`."""
+    z = np.asarray(axis, float) / np.linalg.norm(axis)
+    x = np.cross([0.0, 1.0, 0.0] if abs(z[1]) < 0.9 else [1.0, 0.0, 0.0], z)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def _across(axis):
+    """Two unit rows (2, 3) perpendicular to `axis`."""
+    R = _z_along(axis)
+    return R[:, :2].T
+
+
+def _skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def closed_route(model, q, qd, qdd, q_start):
@@ -84,17 +103,41 @@ def closed_route(model, q, qd, qdd, q_start):
         pin.forwardKinematics(pm, pd, qt)
         pin.updateFramePlacements(pm, pd)
         pin.computeJointJacobians(pm, pd, qt)
-        r, J = [], []
+        r, J, dirs = [], [], []
         for fa, fb, E in frames:
-            r.append(E @ (pd.oMf[fa].translation - pd.oMf[fb].translation))
-            J.append(E @ (pin.getFrameJacobian(pm, pd, fa, WORLD)[:3]
-                          - pin.getFrameJacobian(pm, pd, fb, WORLD)[:3]))
-        return np.concatenate(r), np.concatenate(J)
+            Ja = pin.getFrameJacobian(pm, pd, fa, WORLD)
+            Jb = pin.getFrameJacobian(pm, pd, fb, WORLD)
+            if E is None:                           # axis cut: z axes, d(axis) = ω × axis
+                a, b = pd.oMf[fa].rotation[:, 2], pd.oMf[fb].rotation[:, 2]
+                E = _across(b)
+                r.append(E @ (a - b))
+                J.append(E @ (-_skew(a) @ Ja[3:] + _skew(b) @ Jb[3:]))
+            else:
+                r.append(E @ (pd.oMf[fa].translation - pd.oMf[fb].translation))
+                J.append(E @ (Ja[:3] - Jb[:3]))
+            dirs.append(E)
+        return np.concatenate(r), np.concatenate(J), dirs
+
+    def bias(dirs):
+        out = []
+        for (fa, fb, kind), E in zip(frames, dirs):
+            if kind is None:
+                acc = []
+                for f in (fa, fb):
+                    x = pd.oMf[f].rotation[:, 2]
+                    w = pin.getFrameVelocity(pm, pd, f, WORLD).angular
+                    al = pin.getFrameAcceleration(pm, pd, f, WORLD).angular
+                    acc.append(np.cross(al, x) + np.cross(w, np.cross(w, x)))
+                out.append(E @ (acc[0] - acc[1]))
+            else:
+                out.append(E @ (pin.getFrameClassicalAcceleration(pm, pd, fa, WORLD).linear
+                                - pin.getFrameClassicalAcceleration(pm, pd, fb, WORLD).linear))
+        return np.concatenate(out)
 
     for k in range(len(q)):
         qt[act] = q[k][perm[act]]
         for _ in range(50):
-            r, J = closure(qt)
+            r, J, dirs = closure(qt)
             if np.abs(r).max() < 1e-13:
                 break
             qt[pas] -= np.linalg.solve(J[:, pas], r)
@@ -104,12 +147,9 @@ def closed_route(model, q, qd, qdd, q_start):
         v[pas] = G @ v[act]
         pin.forwardKinematics(pm, pd, qt, v, np.zeros(nt))
         pin.updateFramePlacements(pm, pd)
-        bias = np.concatenate([E @ (
-            pin.getFrameClassicalAcceleration(pm, pd, fa, WORLD).linear
-            - pin.getFrameClassicalAcceleration(pm, pd, fb, WORLD).linear) for fa, fb, E in frames])
         a = np.zeros(nt)
         a[act] = qdd[k][perm[act]]
-        a[pas] = G @ a[act] - np.linalg.solve(J[:, pas], bias)
+        a[pas] = G @ a[act] - np.linalg.solve(J[:, pas], bias(dirs))
         tt = pin.rnea(pm, pd, qt, v, a)
         tau[k, perm[act]] = tt[act] + G.T @ tt[pas]
     return tau

@@ -122,3 +122,23 @@ def test_bad_weights_and_names_are_refused():
         share_efforts(model, T, q, qd, qdd, weights=[1, 1, 1])
     with pytest.raises(MBMAPError, match="no actuator 'leg9'"):
         share_efforts(model, T, q, qd, qdd, failed="leg9")
+
+
+@pytest.mark.parametrize("sequence", ["9", "12"], ids=["3-RRR", "4-RRR"])
+def test_spherical_shoulders_against_the_pinocchio_route(sequence):
+    """Module 9 and the four-legged shoulder (its three independent joints' efforts) against
+    the per-sample Pinocchio route on the cut tree (closure Newton on the axis-cut frames, tree
+    RNEA, virtual work), masses, payload and a turned base; 1e-8 relative."""
+    pytest.importorskip("pinocchio")
+    from mbmap.engine.dynamics import evaluate_chunk
+    from mbmap.engine.model import Payload, Placement
+    from tests.pinocchio_models import closed_route
+    from dataclasses import replace
+    model = replace(RobotSpec.from_sequence(sequence), base=Placement((0.1, -0.2, 0.3), (0.2, -0.3, 0.4)),
+                    payload=Payload(mass=1.5, com=(0.01, 0.02, 0.03))).build()
+    t = np.linspace(0.0, 1.0, 25)
+    A, w = np.array([0.3, 0.2, 0.25]), np.array([3.0, 5.0, 7.0])
+    q, qd, qdd = A * np.sin(w * t[:, None]), A * w * np.cos(w * t[:, None]), -A * w * w * np.sin(w * t[:, None])
+    out = evaluate_chunk(model, q, qd, qdd, None, reactions=False)
+    tau_route = closed_route(model, q, qd, qdd, out["q_tree"][0])
+    assert np.abs(out["tau"] - tau_route).max() <= 1e-8 * np.abs(tau_route).max()
