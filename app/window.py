@@ -406,6 +406,7 @@ class MainWindow(QMainWindow):
             self.analysis_panel.set_model(out.snapshot.robot, out.model)
             if out.snapshot.trajectory == self.doc.snapshot.trajectory:
                 self.traj_editor.set_state(out.snapshot.trajectory, out.model)
+        self.analysis_panel.failures.set_motion(out.model, out.result)
         self.problems.set_problems(out.problems)
         self._mark_problems()
         if out.ok:

@@ -16,6 +16,7 @@ from mbmap.engine.measures import workspace_map
 from mbmap.module_library import RobotSpec, lookup
 from mbmap.projects.compare import FIGURES, compare
 
+from .failure_tab import FailureTab
 from .plot_style import style_plot
 
 REACH_SAMPLES = 3000
@@ -51,6 +52,8 @@ class AnalysisPanel(QWidget):
         self.tabs = QTabWidget()
         self.tabs.addTab(self._make_reach(), "Reach")
         self.tabs.addTab(self._make_compare(), "Compare")
+        self.failures = FailureTab()
+        self.tabs.addTab(self.failures, "Actuator failures")
         layout = QVBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
         layout.addWidget(self.tabs)

@@ -12,7 +12,8 @@ def test_dock_exists_and_follows_the_robot(make_window):
     assert dock.windowTitle() == "Design analysis"
     assert isinstance(dock.widget(), AnalysisPanel)
     panel = w.analysis_panel
-    assert [panel.tabs.tabText(i) for i in range(panel.tabs.count())] == ["Reach", "Compare"]
+    assert [panel.tabs.tabText(i) for i in range(panel.tabs.count())] == ["Reach", "Compare",
+                                                                          "Actuator failures"]
     assert panel.robot == w.doc.robot
     assert panel.sequences.text() == "2 8 5"          # the T3-776 example's module sequence
 
@@ -71,3 +72,29 @@ def test_out_of_reach_candidate_is_reported(make_window):
     panel.sequences.setText("2 3 3 5")
     assert not panel.compare()
     assert "out of reach" in panel.compare_error.text()
+
+
+def test_actuator_failures_tab_runs_every_single_failure(make_window, qtbot):
+    """A base turn and the four-legged shoulder: clicking "Run failure cases" lists the base
+    turn as not carried and, for each failed shoulder leg, the other four actuators' peak and
+    RMS — the engine's figures; switching to "locked" runs again."""
+    from PySide6.QtCore import Qt
+    from mbmap.engine.redundant import single_failures
+    w = make_window(RobotSpec.from_sequence("2 12"))
+    panel = w.analysis_panel
+    panel.tabs.setCurrentWidget(panel.failures)
+    tab = panel.failures
+    qtbot.mouseClick(tab.run_button, Qt.MouseButton.LeftButton)
+    assert tab.summary.text() == "4 of 5 single failures carried"
+    assert tab.table.rowCount() == 1 + 4 * 4
+    assert tab.table.item(0, 0).text() == "1_base_revolute/turn"
+    assert tab.table.item(0, 1).text() == "NOT CARRIED" and "t = " in tab.table.item(0, 2).text()
+    a = w.outcome.result.arrays
+    case = single_failures(w.outcome.model, a["time"], a["q"], a["qd"], a["qdd"])[1]
+    e = case.effort[:, 2]
+    assert tab.table.item(2, 0).text() == "2_four_leg_shoulder/base1"
+    assert tab.table.item(2, 1).text() == "2_four_leg_shoulder/base2"
+    assert float(tab.table.item(2, 4).text()) == float(f"{np.sqrt(np.mean(e * e)):.4g}")
+    tab.mode.setCurrentIndex(tab.mode.findData("locked"))
+    qtbot.mouseClick(tab.run_button, Qt.MouseButton.LeftButton)
+    assert tab.summary.text().endswith("single failures carried")
