@@ -52,6 +52,18 @@ class ActuatorShare:
     carried_until: int = 0
 
 
+def remaining_figures(share: ActuatorShare, t) -> list:
+    """[(actuator name, peak effort (signed), its time [s], RMS effort)] of every actuator but
+    the failed one, over the samples t (N,)."""
+    rows = []
+    for j, name in enumerate(share.names):
+        if j != share.failed:
+            e = share.effort[:, j]
+            k = int(np.argmax(np.abs(e)))
+            rows.append((name, float(e[k]), float(t[k]), float(np.sqrt(np.mean(e * e)))))
+    return rows
+
+
 def actuators(model: Model) -> tuple[list, list]:
     """(names of all actuators, tree coordinates of the redundant ones)."""
     names, coords = list(model.active_names), []

@@ -5,10 +5,8 @@ every remaining actuator, or the time and pose from which the motion can no long
 Exit 0 when every failure is carried, 2 when some is not (the report names each)."""
 from __future__ import annotations
 
-import numpy as np
-
 from mbmap.engine.errors import MBMAPError
-from mbmap.engine.redundant import single_failures
+from mbmap.engine.redundant import remaining_figures, single_failures
 
 EXIT_NOT_CARRIED = 2
 
@@ -62,10 +60,6 @@ def report(case, t) -> str:
     if not case.carried:
         return f"  {failed} failed: NOT CARRIED — {case.problem}"
     lines = [f"  {failed} failed: carried by the others"]
-    for j, name in enumerate(case.names):
-        if j == case.failed:
-            continue
-        e = case.effort[:, j]
-        k = int(np.argmax(np.abs(e)))
-        lines.append(f"    {name}: peak {e[k]:.4g} at t = {t[k]:.4g} s, RMS {np.sqrt(np.mean(e * e)):.4g}")
+    for name, peak, when, rms in remaining_figures(case, t):
+        lines.append(f"    {name}: peak {peak:.4g} at t = {when:.4g} s, RMS {rms:.4g}")
     return "\n".join(lines)

@@ -4,13 +4,12 @@ actuator with its worst peak and RMS effort, or one row saying from when and whe
 can no longer be carried. The tab only shows what the engine computes."""
 from __future__ import annotations
 
-import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (QAbstractItemView, QComboBox, QHBoxLayout, QLabel, QPushButton,
                                QTableWidget, QTableWidgetItem, QVBoxLayout, QWidget)
 
 from mbmap.engine.errors import MBMAPError
-from mbmap.engine.redundant import single_failures
+from mbmap.engine.redundant import remaining_figures, single_failures
 
 COLUMNS = ("failed actuator", "remaining actuator", "peak effort", "at t [s]", "RMS effort")
 
@@ -70,11 +69,8 @@ class FailureTab(QWidget):
             if not case.carried:
                 rows.append((failed, "NOT CARRIED", case.problem, None, None))
                 continue
-            for j, name in enumerate(case.names):
-                if j != case.failed:
-                    e = case.effort[:, j]
-                    k = int(np.argmax(np.abs(e)))
-                    rows.append((failed, name, f"{e[k]:.4g}", f"{t[k]:.4g}", f"{np.sqrt(np.mean(e * e)):.4g}"))
+            rows += [(failed, name, f"{peak:.4g}", f"{when:.4g}", f"{rms:.4g}")
+                     for name, peak, when, rms in remaining_figures(case, t)]
         self.table.setRowCount(len(rows))
         for i, row in enumerate(rows):
             for j, text in enumerate(row):
