@@ -108,9 +108,10 @@ class FourLeggedShoulder(ModuleType):
         for i in range(1, LEGS):
             k = len(bodies)
             bodies += [prox(i + 1), dist(i + 1)]
-            active = i < 3
+            active = i < 3                      # leg 4's base joint: solved with the loops
+            lower, upper = lim(i + 1) if active else (-np.inf, np.inf)
             joints += [Joint(f"base{i + 1}", "revolute", -1, centre, R_base[i], active=active,
-                             offset=theta[i], **(dict(zip(("lower", "upper"), lim(i + 1))) if active else {})),
+                             offset=theta[i], lower=lower, upper=upper),
                        Joint(f"elbow{i + 1}", "revolute", k, (0, 0, 0), rot_x(a1))]
             cuts.append(Cut(f"platform{i + 1}", "axis", k + 1, axis_in_distal, 2, v_in_body[i]))
         # passive order (joint order): elbow1, platform1, elbow2, elbow3, base4, elbow4

@@ -105,7 +105,8 @@ def forward_kinematics(v, lengths) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = leg / L[..., None]
         J = np.concatenate([s, np.cross(arm, s)], axis=2)          # dL = J [dp; dθ]
         step = np.linalg.solve(J, -err[..., None])[..., 0]
-        step = np.nan_to_num(step) / np.maximum(1.0, np.nan_to_num(np.abs(step)).max(axis=1, keepdims=True) / FK_STEP_LIMIT)
+        step = np.nan_to_num(step)                                 # singular samples stay put
+        step /= np.maximum(1.0, np.abs(step).max(axis=1, keepdims=True) / FK_STEP_LIMIT)
         p = p + step[:, :3]
         R = _rotate(R, step[:, 3:])
     return R, p, np.abs(leg_lengths(v, R, p) - lengths).max(axis=1)
