@@ -115,7 +115,9 @@ def to_urdf(model: Model, name: str = "robot") -> tuple[str, dict]:
                 attrs.update(lower=f"{lo:.17g}", upper=f"{hi:.17g}")
             ET.SubElement(joint, "limit", **attrs)
     _fixed(robot, "tool", links[model.tool_body], model.tool_position, model.tool_rotation)
-    loops = {"format": "mbmap-urdf-loops", "version": 1, "cuts": []}
+    loops = {"format": "mbmap-urdf-loops", "version": 1, "cuts": [],
+             "redundant_actuators": [f"{links[info.bodies[k]]}_joint" for info in model.modules
+                                     for k in info.structure.redundant]}
     for info in model.modules:
         for cut in info.structure.cuts:
             frames = []
@@ -162,7 +164,7 @@ def export_urdf(model: Model, path, name: str = "robot") -> list[str]:
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
     if loops["cuts"]:
-        side = os.fspath(path) + ".loops.json"
+        side = os.fspath(path) + ".loops.json"      # with the joints driven beyond the active ones
         with atomic_path(side, "loop description") as tmp:
             with open(tmp, "w", encoding="utf-8") as f:
                 json.dump(loops, f, indent=2)

@@ -144,3 +144,26 @@ def test_stewart_platform_ball_cuts_meet_in_space(tmp_path):
         for c in loops["cuts"]:
             gap = frame_pose(pm, pd, c["frame_a"]).translation - frame_pose(pm, pd, c["frame_b"]).translation
             assert np.abs(gap).max() <= 1e-10
+
+
+def test_four_legged_shoulder_names_its_redundant_actuator(tmp_path):
+    """The loop description lists the three axis cuts and the fourth base joint as a driven
+    (redundant) joint; the axis-cut frames' z axes coincide at MBMAP's loop solution (1e-10)."""
+    from mbmap.module_library import RobotSpec
+    model = RobotSpec.from_sequence("2 12").build()
+    path = tmp_path / "shoulder.urdf"
+    export_urdf(model, path, "shoulder")
+    loops = json.loads((tmp_path / "shoulder.urdf.loops.json").read_text())
+    assert [c["cut"] for c in loops["cuts"]] == ["platform2", "platform3", "platform4"]
+    assert loops["redundant_actuators"] == [f"{link_name('2_four_leg_shoulder/proximal 4')}_joint"]
+    pm, q_of, _, _ = load(path, model)
+    pd = pm.createData()
+    q = np.column_stack([np.linspace(-0.3, 0.3, 4)] * 4)
+    out = evaluate_chunk(model, q, 0 * q, 0 * q, None, reactions=False)
+    for k in range(4):
+        pin.forwardKinematics(pm, pd, q_of(out["q_tree"][k]))
+        pin.updateFramePlacements(pm, pd)
+        for c in loops["cuts"]:
+            za = frame_pose(pm, pd, c["frame_a"]).rotation[:, 2]
+            zb = frame_pose(pm, pd, c["frame_b"]).rotation[:, 2]
+            assert np.abs(za - zb).max() <= 1e-10
