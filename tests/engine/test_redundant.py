@@ -142,3 +142,19 @@ def test_spherical_shoulders_against_the_pinocchio_route(sequence):
     out = evaluate_chunk(model, q, qd, qdd, None, reactions=False)
     tau_route = closed_route(model, q, qd, qdd, out["q_tree"][0])
     assert np.abs(out["tau"] - tau_route).max() <= 1e-8 * np.abs(tau_route).max()
+
+
+def test_fault_tolerant_arm_example_survives_any_one_shoulder_failure():
+    """The example arm (2 12 3 5, the shoulder preset for a 10 kg arm) on its default trajectory:
+    each shoulder actuator free-wheeling is carried by the other three; each serial actuator's
+    failure is named at t = 0."""
+    from mbmap.engine.redundant import single_failures
+    from mbmap.module_library.catalog import fault_tolerant_arm
+    from mbmap.projects.project import Project
+    robot = fault_tolerant_arm()
+    model = robot.build()
+    traj = Project.new(robot).trajectories["default"].generate(model, "default")
+    cases = single_failures(model, traj.t, traj.q, traj.qd, traj.qdd)
+    carried = {c.names[c.failed] for c in cases if c.carried}
+    assert carried == {f"2_four_leg_shoulder/base{i}" for i in range(1, 5)}
+    assert all("from t = 0 s" in c.problem for c in cases if not c.carried)
