@@ -146,8 +146,9 @@ def parse(text: str, si_unit: str) -> float:
 
 
 def cut_load(arrays: dict, c: int):
-    """(values (N, 2), unit, is_axis_cut) of cut c: an axis cut's constraint moment [N m]
-    (pin_moment, force identically zero), else the cut force [N] (pin_force)."""
+    """(values (N, k), unit, is_axis_cut) of cut c: an axis cut's constraint moment (x, y)
+    [N m] (pin_moment, force identically zero), else the cut force [N] (pin_force: (x, z), or
+    (x, y, z) in a model with point cuts)."""
     force = arrays["pin_force"][:, c]
     moment = arrays["pin_moment"][:, c] if "pin_moment" in arrays else None
     if moment is not None and moment.any() and not force.any():

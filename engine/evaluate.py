@@ -15,6 +15,7 @@ from .dynamics import DEFAULT_CHUNK, actuator_efforts, check_motion, evaluate_ch
 from .errors import MBMAPError
 from .kinematics import active_jacobian, body_poses, tool_pose, tree_jacobian
 from .model import PRISMATIC, Model
+from .structure import cut_force_width
 
 # name: (unit, description). "joint" units are rad/m per active joint (see Result.joint_units).
 RESULT_FIELDS = {
@@ -29,12 +30,13 @@ RESULT_FIELDS = {
     "q_passive": ("joint", "passive (linkage) joint positions"),
     "qd_passive": ("joint/s", "passive joint velocities"),
     "qdd_passive": ("joint/s^2", "passive joint accelerations"),
-    "pin_force": ("N", "cut-joint force on side a from side b, (x, z) in the module input "
-                       "frame (zero for axis cuts)"),
+    "pin_force": ("N", "cut-joint force on side a from side b in the module input frame: "
+                       "(x, z), or (x, y, z) when the model has point (ball) cuts, planar cuts "
+                       "then (x, 0, z); zero for axis cuts"),
     "pin_moment": ("N m", "axis cut: constraint moment on side a from side b, (x, y) in the "
-                          "cut joint's frame, z along its axis (zero for planar cuts)"),
-    "closure_residual": ("m", "largest positional loop-closure residual (planar cuts) over the "
-                              "modules"),
+                          "cut joint's frame, z along its axis (zero for planar and point cuts)"),
+    "closure_residual": ("m", "largest positional loop-closure residual (planar and point cuts) "
+                              "over the modules"),
     "closure_residual_angle": ("rad", "largest angular loop-closure residual (axis cuts) over "
                                       "the modules"),
     "closure_condition": ("", "largest passive-Jacobian condition number over the modules"),
@@ -55,6 +57,11 @@ RESULT_FIELDS = {
 }
 
 
+def pin_width(model: Model) -> int:
+    """Components per cut in `pin_force` (engine.structure.cut_force_width)."""
+    return cut_force_width(m.structure for m in model.modules)
+
+
 def result_shapes(model: Model, *, jacobian=False) -> dict:
     """Per-sample shape of every result array."""
     na, npas, nb, nm = model.n_active, model.n_passive, model.n_bodies, len(model.modules)
@@ -62,8 +69,8 @@ def result_shapes(model: Model, *, jacobian=False) -> dict:
     shapes = {"time": (), "q": (na,), "qd": (na,), "qdd": (na,), "effort": (na,),
               "effort_rigid": (na,), "effort_motor": (na,), "power": (na,),
               "q_passive": (npas,), "qd_passive": (npas,), "qdd_passive": (npas,),
-              "pin_force": (n_cut, 2), "pin_moment": (n_cut, 2), "closure_residual": (),
-              "closure_residual_angle": (), "closure_condition": (),
+              "pin_force": (n_cut, pin_width(model)), "pin_moment": (n_cut, 2),
+              "closure_residual": (), "closure_residual_angle": (), "closure_condition": (),
               "interface_force": (nm, 3), "interface_moment": (nm, 3),
               "joint_force": (nb, 3), "joint_moment": (nb, 3),
               "tool_position": (3,), "tool_rotation": (3, 3),

@@ -23,7 +23,7 @@ import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
-from . import cli_catalog, cli_size
+from . import cli_catalog, cli_failure, cli_size
 from .cli_logging import command_output
 from .cli_output import output_path, silence_closed_pipe, writes_to_stdout
 from .version import MBMAP_VERSION
@@ -135,6 +135,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="effort limits per active joint [N m or N]: the payload capacity over "
                    "the trajectory's poses")
     s.add_argument("--trajectory", "-t", default="default", metavar="NAME")
+    cli_failure.add_arguments(s)        # --actuator-failure (projects.cli_failure)
     s.set_defaults(func=_cmd_analyze)
 
     cli_size.add_parser(sub)            # mbmap size: actuator selection (projects.cli_size)
@@ -409,8 +410,15 @@ def _cmd_simulate(args) -> int:
 
 def _cmd_analyze(args) -> int:
     from . import analysis_store
+    if args.actuator_failure:
+        bar = _progress(args, "analyze", "analysis")
+        try:
+            return cli_failure.run(args, progress=bar, out=lambda text: _out(args, text))
+        finally:
+            bar.close()
     if args.reach is None and args.payload_limits is None:
-        raise MBMAPError("mbmap analyze: give --reach N and/or --payload-limits E1,E2,...")
+        raise MBMAPError("mbmap analyze: give --reach N, --payload-limits E1,E2,... "
+                         "or --actuator-failure")
     stages = [s for s in (args.reach, args.payload_limits) if s is not None]
     bar = _progress(args, "analyze", "analysis")
     try:

@@ -11,6 +11,9 @@ for every body that carries mass) load the file.
   naming the body; the exported dynamics then differ from MBMAP's by that change.
 - A body with mass but zero moments (a point mass), or moments but no mass, gets MIN_MOMENT
   or MIN_MASS (negligible: below 1e-9 of any effort a real robot carries).
+- A moving body with neither (the cross of a universal joint, the inner links of a ball
+  joint) gets MIN_MASS and MIN_MOMENT about its frame origin: MuJoCo refuses massless moving
+  bodies. A welded massless frame is written without an inertial.
 """
 from __future__ import annotations
 
@@ -64,7 +67,9 @@ def exported_inertial(model: Model, b: int) -> Inertial:
     mass, com = float(model.mass[b]), np.asarray(model.com[b], float)
     inertia = np.array(model.inertia[b], float)
     if mass == 0 and not np.any(inertia):
-        return Inertial(mass, com, inertia)
+        if model.kind[b] == FIXED:
+            return Inertial(mass, com, inertia)
+        return Inertial(MIN_MASS, com, MIN_MOMENT * np.eye(3))
     moments, axes = np.linalg.eigh(inertia)
     note = ""
     if not _triangle_ok(moments):

@@ -19,7 +19,7 @@ FIGURES = {
     "energy_drawn": ("J", "∫ max(power, 0) dt per actuator (no regeneration)"),
     "energy_net": ("J", "∫ power dt per actuator"),
     "peak_pin_force": ("N", "largest |cut force| per loop cut (zero for axis cuts)"),
-    "peak_pin_moment": ("N m", "largest |constraint moment| per axis cut (zero for planar cuts)"),
+    "peak_pin_moment": ("N m", "largest |constraint moment| per axis cut (zero for planar and point cuts)"),
     "peak_interface_force": ("N", "largest |force| at each module's input frame"),
     "peak_interface_moment": ("N m", "largest |moment| at each module's input frame"),
     "peak_joint_force": ("N", "largest |reaction force| at each body's joint, linkage pins included"),

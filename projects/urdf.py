@@ -147,14 +147,16 @@ def to_urdf(model: Model, name: str = "robot", *, ros: bool = False) -> tuple[st
                 attrs.update(lower=f"{lo:.17g}", upper=f"{hi:.17g}")
             ET.SubElement(joint, "limit", **attrs)
     _fixed(robot, tool, links[model.tool_body], model.tool_position, model.tool_rotation)
-    loops = {"format": "mbmap-urdf-loops", "version": 1, "cuts": []}
+    loops = {"format": "mbmap-urdf-loops", "version": 1, "cuts": [],
+             "redundant_actuators": [f"{links[info.bodies[k]]}_joint" for info in model.modules
+                                     for k in info.structure.redundant]}
     for info in model.modules:
         for cut in info.structure.cuts:
             frames = []
             for side, body, point in (("a", cut.body_a, cut.point_a), ("b", cut.body_b, cut.point_b)):
                 frame = named(f"{info.name}/cut_{cut.name}_{side}")
                 g = info.bodies[body]
-                if cut.kind == "planar":
+                if cut.through_points:
                     _fixed(robot, frame, links[g], point, np.eye(3))
                 else:       # a frame at the body origin (the centre) with z along the axis
                     z = np.asarray(point, float)
@@ -174,6 +176,8 @@ def to_urdf(model: Model, name: str = "robot", *, ros: bool = False) -> tuple[st
                 "meaning": ("the origins of frame_a and frame_b coincide in the module plane "
                             "(the plane through the module input frame normal to its y axis)"
                             if cut.kind == "planar" else
+                            "the origins of frame_a and frame_b coincide (a ball joint)"
+                            if cut.kind == "point" else
                             "the z axes of frame_a and frame_b coincide (both through the centre)"),
                 "module_plane": plane,
                 "passive_joints": [f"{links[model.coord_body[i]]}_joint" for i in info.passive]})
@@ -197,7 +201,7 @@ def export_urdf(model: Model, path, name: str = "robot", *, check: bool = True,
         if check:
             check_loads(tmp, path, "URDF")
     if loops["cuts"]:
-        side = os.fspath(path) + ".loops.json"
+        side = os.fspath(path) + ".loops.json"      # with the joints driven beyond the active ones
         with atomic_path(side, "loop description") as tmp:
             with open(tmp, "w", encoding="utf-8") as f:
                 json.dump(loops, f, indent=2)
