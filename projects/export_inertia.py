@@ -6,6 +6,9 @@ for every body that carries mass) load the file.
   all welded to the base, e.g. a motor rotor given as mass 0, diag(0, 0, I)): only the
   inertia's z column acts on a fixed-base robot, so its transverse moments are raised to make
   the tensor realisable (Ixx = Iyy = Izz / 2 at least). The exported dynamics are unchanged.
+- A flat body (mass in one plane, e.g. a thin arc link: A + B = C, which rounding can leave a
+  few ulps short): the two smaller moments are raised by the same 1e-9 relative margin, with
+  no warning (the change is of the order of rounding).
 - Any other body whose principal moments break the triangle inequality: the two smaller
   moments are raised together by the least amount that satisfies it, with a PhysicsWarning
   naming the body; the exported dynamics then differ from MBMAP's by that change.
@@ -62,6 +65,12 @@ def _triangle_ok(moments) -> bool:
     return a + b >= c * (1 + 0.5 * _SLACK)
 
 
+def _flat(moments) -> bool:
+    """A + B = C within rounding: a body whose mass lies in one plane."""
+    a, b, c = np.sort(moments)
+    return a + b >= c * (1 - _SLACK)
+
+
 def exported_inertial(model: Model, b: int) -> Inertial:
     """The inertial body `b` of `model` is exported with (see the module notes)."""
     mass, com = float(model.mass[b]), np.asarray(model.com[b], float)
@@ -80,6 +89,10 @@ def exported_inertial(model: Model, b: int) -> Inertial:
             inertia[:2, :2] += (np.abs(inertia[:2, 2]).sum() + MIN_MOMENT) * np.eye(2)
             note = (f"{name}: spins only about its joint axis; transverse moments written as "
                     f"{inertia[0, 0]:.6g} kg m² (no effect on the dynamics)")
+        elif _flat(moments):
+            lo, mid, hi = moments
+            lift = max(0.5 * (hi * (1 + _SLACK) - lo - mid), 0.0)
+            inertia = axes @ np.diag([lo + lift, mid + lift, hi]) @ axes.T
         else:
             lo, mid, hi = moments
             lift = max(0.5 * (hi * (1 + _SLACK) - lo - mid), 0.0)

@@ -58,6 +58,10 @@ def smooth_motion(model, t, rng, amplitude=0.3):
             centre[j] = 0.5 * (lo + hi) if np.isfinite(lo + hi) else 0.0
     A = rng.uniform(0.3, 1.0, (2, k)) * amplitude / 2
     A[:, [model.kind[b] == PRISMATIC for b in model.coord_body[:k]]] *= 0.3
+    for j, b in enumerate(model.coord_body[:k]):     # short strokes (the Stewart platform's
+        lo, hi = model.coord_lower[j], model.coord_upper[j]      # legs): within 40 % of them
+        if model.kind[b] == PRISMATIC and np.isfinite(lo + hi):
+            A[:, j] *= min(1.0, 0.4 * 0.5 * (hi - lo) / A[:, j].sum())
     w = rng.uniform(2.0, 7.0, (2, k))
     ph = rng.uniform(0, 2 * np.pi, (2, k))
     T = t[:, None]

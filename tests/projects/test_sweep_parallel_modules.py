@@ -32,4 +32,8 @@ def test_sweep_over_a_parallel_module_parameter(tmp_path, modules, parameter, va
         traj = project.trajectories["default"].generate(model)
         fig = sizing_figures(evaluate(model, traj.t, traj.q, traj.qd, traj.qdd))
         assert table.figure("peak_effort")[i] == pytest.approx(fig["peak_effort"].max(), rel=1e-12)
-    assert len(set(np.round(table.figure("peak_pin_force"), 9))) == 3   # the parameter matters
+    if modules == "11":                   # ball cuts: forces
+        assert len(set(np.round(table.figure("peak_pin_force"), 9))) == 3   # the parameter matters
+    else:                                 # axis cuts only: moments (pin_moment), no cut force
+        assert not np.any(table.figure("peak_pin_force"))
+        assert len(set(np.round(table.figure("rms_effort"), 9))) == 3
