@@ -92,8 +92,11 @@ def robot_schema() -> dict:
                             "description": "between consecutive modules (one fewer than modules)"},
             "base": placement,
             "tool": placement,
-            "base_motion": _object({k: _vector() for k in ("omega", "omega_dot", "accel", "velocity")},
-                                   "motion of the base: [rad/s], [rad/s^2], [m/s^2], [m/s]"),
+            "base_motion": _object({k: _vector() for k in ("omega", "omega_dot", "accel", "velocity",
+                                                           "orientation")},
+                                   "motion of the base: [rad/s], [rad/s^2], [m/s^2], [m/s]; "
+                                   "orientation: constant X-Y-Z Euler angles [rad] of the "
+                                   "platform the base stands on, in the world"),
             "gravity": _vector(description="[m/s^2]"),
             "payload": _object({"mass": {**nonnegative, "description": "[kg]"},
                                 "com": _vector(description="[m]"),

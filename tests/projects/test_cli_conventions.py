@@ -91,7 +91,8 @@ def test_verbose_logs_runs_and_files_and_warnings_come_once(cli, tmp_path):
     assert f"mbmap: info: {path}: computing trajectory 'default' (1001 samples)" in lines
     assert any(line.startswith(f"mbmap: info: saved project {path}") for line in lines)
     rotor = [line for line in lines if "body 'rotor'" in line]
-    assert len(rotor) == 2 and rotor[0].startswith("mbmap: warning: body 'rotor'")
+    assert len(rotor) == 2
+    assert rotor[0].startswith("mbmap: warning: module '1_base_revolute' (base_revolute): body 'rotor'")
     assert rotor[1].startswith("mbmap: warning: (repeated ")          # the repeats, counted
     code, out, err = cli("run", path, "-q")
     assert code == 0 and "info" not in err and out == ""
