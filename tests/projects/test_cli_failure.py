@@ -41,3 +41,13 @@ def test_actuator_failure_bad_options(tmp_path, capsys):
     assert "4 positive numbers" in capsys.readouterr().err
     assert main(["analyze", str(path), "--actuator-failure", "-t", "nope"]) == 2
     assert path.read_bytes() == before
+
+
+def test_actuator_failure_quiet_keeps_only_the_report(tmp_path, capsys):
+    path = tmp_path / "shoulder.h5"
+    assert main(["new", str(path), "--modules", "12", "-q"]) == 0
+    capsys.readouterr()
+    assert main(["analyze", str(path), "--actuator-failure", "-q"]) == 0
+    out, err = capsys.readouterr()
+    assert "single-actuator failures" not in out and err == ""
+    assert out.startswith("  1_four_leg_shoulder/base1 failed: carried by the others")
