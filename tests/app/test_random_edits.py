@@ -21,8 +21,11 @@ def edit_a_parameter(w, qtbot, rng):
     w.assembly.select("module", rng.randrange(len(robot.modules)))
     fields = sorted(w.param_form.fields)
     if fields:
-        spin = w.param_form.fields[rng.choice(fields)].spin
-        spin.setValue(spin.value() * rng.uniform(0.7, 1.3) + rng.uniform(-1, 1))
+        field = w.param_form.fields[rng.choice(fields)]
+        if hasattr(field, "spin"):
+            field.spin.setValue(field.spin.value() * rng.uniform(0.7, 1.3) + rng.uniform(-1, 1))
+        else:               # a choice (a switch such as link_data_only, an assembly branch)
+            field.setCurrentIndex(rng.randrange(field.count()))
 
 
 def insert(w, qtbot, rng):
