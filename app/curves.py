@@ -67,7 +67,8 @@ def curves(result) -> list[Curve]:
             ("pin", "Pin forces", "|F|")
         out.append(Curve(f"{key}/{name}/{size}", group, f"{short_label(name)} {size}", unit,
                          np.linalg.norm(values, axis=1)))
-        for k, axis in enumerate("xy" if axis_cut else "xz"):
+        axes = "xy" if axis_cut else ("xz" if values.shape[1] == 2 else "xyz")   # xyz: ball cuts
+        for k, axis in enumerate(axes):
             out.append(Curve(f"{key}/{name}/{axis}", group, f"{short_label(name)} {axis}", unit,
                              values[:, k]))
     for field, group, unit in (("interface_force", "Interface forces", "N"),

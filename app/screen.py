@@ -112,6 +112,8 @@ class Screen(QObject):
         else:               # the robot does not build: no joints, no limits to draw
             steps += [("trajectory editor", lambda: w.traj_editor.set_state(
                 out.snapshot.trajectory, None))]
+        steps += [("actuator failures", lambda: w.analysis_panel.failures.set_motion(out.model,
+                                                                                   out.result))]
         if out.ok:
             label = self._whose(out)
             steps += [("plots", lambda: self._show(w.plots, out.result, out.model)),

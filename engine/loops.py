@@ -18,6 +18,7 @@ import numpy as np
 from .errors import AssemblyError, ConditioningWarning, MBMAPError, SingularityError
 from .model import REVOLUTE, Model, ModuleInfo
 from .planar_closure import closure_kernel
+from .structure import cut_force_width, cut_rows
 from .smallmat import condition_1norm, matmul, matvec
 
 NEWTON_TOL = 1e-12          # closure residual [m, or rad for axis cuts], scaled by module size
@@ -38,7 +39,8 @@ def _time(times, i) -> float | None:
 
 def _axis_rows(structure) -> np.ndarray:
     """(m,) bool: the closure rows of axis cuts (angles [rad]); the other rows are lengths [m]."""
-    return np.repeat([c.kind == "axis" for c in structure.cuts], 2)
+    return np.repeat([c.kind == "axis" for c in structure.cuts],
+                     [c.rows for c in structure.cuts]).astype(bool)
 
 
 def _idx(index, i):
@@ -70,7 +72,7 @@ class ModuleClosure:
     lam: np.ndarray | None = None
     valid: np.ndarray | None = None   # (n,) bool: the sample closed and is not singular
     trig: tuple | None = None
-    residual_point: np.ndarray | None = None  # (n,) max |Φ| of the planar cuts [m]
+    residual_point: np.ndarray | None = None  # (n,) max |Φ| of the planar and point cuts [m]
     residual_axis: np.ndarray | None = None   # (n,) max |Φ| of the axis cuts [rad]
 
 
@@ -296,10 +298,11 @@ def _cut_frame(point_a) -> np.ndarray:
 def joint_reactions(model: Model, loads, motion, closure) -> dict:
     """Force and moment (n, nb, 3) on each body from its parent at the joint origin, in the
     joint frame, with the cut forces of closed loops applied (true pin loads); the cut forces
-    `pin_force` (n, cuts, 2) [N] on side a from side b, (x, z) in the module input frame
-    (zero for axis cuts, which close orientation only); and the cut moments `pin_moment`
-    (n, cuts, 2) [N m] on side a from side b, (x, y) in the cut joint's frame (z along the
-    axis: see _cut_frame; zero for planar cuts)."""
+    `pin_force` (n, cuts, w) [N] on side a from side b in the module input frame, w =
+    cut_force_width: (x, z) when no cut of the model is a point cut, else (x, y, z) with planar
+    cuts (x, 0, z) (zero for axis cuts, which close orientation only); and the cut moments
+    `pin_moment` (n, cuts, 2) [N m] on side a from side b, (x, y) in the cut joint's frame (z
+    along the axis: see _cut_frame; zero for planar and point cuts)."""
     nb = model.n_bodies
     n = loads.tau.shape[1]
     f = np.zeros((n, nb, 3))
@@ -308,7 +311,8 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
         if loads.f[b] is not None:
             f[:, b] = loads.f[b].T
             m[:, b] = loads.n[b].T
-    out = {"joint_force": f, "joint_moment": m, "pin_force": np.zeros((n, 0, 2)),
+    width = cut_force_width(info.structure for info in model.modules)
+    out = {"joint_force": f, "joint_moment": m, "pin_force": np.zeros((n, 0, width)),
            "pin_moment": np.zeros((n, 0, 2))}
     if closure is None:
         return out
@@ -319,19 +323,23 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
         st = info.structure
         kernel = closure_kernel(st)
         geo = kernel.reaction_geometry(mc.q)
-        for c, cut in enumerate(st.cuts):
-            lam_I = np.einsum("nij,ni->nj", geo.projectors[c], mc.lam[:, 2 * c:2 * c + 2])
+        for c, (cut, rows) in enumerate(zip(st.cuts, cut_rows(st.cuts))):
+            lam_I = np.einsum("nij,ni->nj", geo.projectors[c], mc.lam[:, rows])
             if cut.kind == "planar":
-                forces.append(lam_I[:, [0, 2]])
+                force = lam_I[:, [0, 2]]
+                forces.append(force if width == 2 else np.insert(force, 1, 0.0, axis=1))
+                moments.append(np.zeros((n, 2)))
+            elif cut.kind == "point":
+                forces.append(lam_I)
                 moments.append(np.zeros((n, 2)))
             else:       # the moment on side a, turned into the cut joint's frame
                 R_cut = geo.R[:, cut.body_a] @ _cut_frame(cut.point_a)
                 moment_I = np.cross(geo.R[:, cut.body_a] @ cut.point_a, lam_I)
-                forces.append(np.zeros((n, 2)))
+                forces.append(np.zeros((n, width)))
                 moments.append(np.einsum("nji,nj->ni", R_cut, moment_I)[:, :2])
             for sign, body, local in ((1.0, cut.body_a, cut.point_a), (-1.0, cut.body_b, cut.point_b)):
                 for j in kernel.ch.ancestors[body]:
-                    if cut.kind == "planar":
+                    if cut.through_points:
                         df = -sign * lam_I
                         dn = -sign * np.cross(geo.cut_points[c] - geo.p[:, j], lam_I)
                     else:   # a constraint moment across the axis
@@ -344,3 +352,5 @@ def joint_reactions(model: Model, loads, motion, closure) -> dict:
     out["pin_force"] = np.stack(forces, axis=1)
     out["pin_moment"] = np.stack(moments, axis=1)
     return out
+
+

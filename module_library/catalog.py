@@ -12,6 +12,8 @@ from mbmap.engine.rotations import euler_xyz_from_matrix, rot_x, rot_z
 from .robot import ModuleSpec, RobotSpec
 from .schema import body_values
 from .serial import R_ARM_OUT, R_ELBOW
+from .spherical4 import FourLeggedShoulder
+from .stewart import StewartPlatform
 
 # PUMA 560, standard DH with the Corke & Armstrong-Helouvry mass properties (as published; COM
 # and inertia about the COM in each link's distal frame). a, d [m], alpha [rad], m [kg].
@@ -122,5 +124,24 @@ def five_bar_arm() -> RobotSpec:
                      name="five-bar arm")
 
 
+def arm_with_hexapod() -> RobotSpec:
+    """A serial arm carrying a micro-manipulator-sized Gough–Stewart platform as its
+    fine-positioning stage (2 3 11): the arm places the stage, the six legs trim the pose."""
+    return RobotSpec((ModuleSpec("base_revolute", {"h_j": 0.3, "h_out": 0.05}),
+                      ModuleSpec("elbow_revolute"),
+                      ModuleSpec("stewart_platform", StewartPlatform.presets["micro-manipulator"])),
+                     name="arm with a hexapod fine-positioning stage")
+
+
+def fault_tolerant_arm() -> RobotSpec:
+    """A base turn, the four-legged shoulder sized for a 10 kg arm, an elbow and a wrist
+    (2 12 3 5): any one shoulder actuator can fail and the arm still moves."""
+    return RobotSpec((ModuleSpec("base_revolute"),
+                      ModuleSpec("four_leg_shoulder", FourLeggedShoulder.presets["10 kg arm"]),
+                      ModuleSpec("elbow_revolute"), ModuleSpec("wrist")),
+                     name="fault-tolerant arm (four-legged shoulder)")
+
+
 EXAMPLES = {"t3_776": t3_776, "puma560": puma560_from_dh, "scara": scara,
-            "five_bar_arm": five_bar_arm}
+            "five_bar_arm": five_bar_arm, "arm_with_hexapod": arm_with_hexapod,
+            "fault_tolerant_arm": fault_tolerant_arm}

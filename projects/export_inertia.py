@@ -6,11 +6,17 @@ for every body that carries mass) load the file.
   all welded to the base, e.g. a motor rotor given as mass 0, diag(0, 0, I)): only the
   inertia's z column acts on a fixed-base robot, so its transverse moments are raised to make
   the tensor realisable (Ixx = Iyy = Izz / 2 at least). The exported dynamics are unchanged.
+- A flat body (mass in one plane, e.g. a thin arc link: A + B = C, which rounding can leave a
+  few ulps short): the two smaller moments are raised by the same 1e-9 relative margin, with
+  no warning (the change is of the order of rounding).
 - Any other body whose principal moments break the triangle inequality: the two smaller
   moments are raised together by the least amount that satisfies it, with a PhysicsWarning
   naming the body; the exported dynamics then differ from MBMAP's by that change.
 - A body with mass but zero moments (a point mass), or moments but no mass, gets MIN_MOMENT
   or MIN_MASS (negligible: below 1e-9 of any effort a real robot carries).
+- A moving body with neither (the cross of a universal joint, the inner links of a ball
+  joint) gets MIN_MASS and MIN_MOMENT about its frame origin: MuJoCo refuses massless moving
+  bodies. A welded massless frame is written without an inertial.
 """
 from __future__ import annotations
 
@@ -59,12 +65,20 @@ def _triangle_ok(moments) -> bool:
     return a + b >= c * (1 + 0.5 * _SLACK)
 
 
+def _flat(moments) -> bool:
+    """A + B = C within rounding: a body whose mass lies in one plane."""
+    a, b, c = np.sort(moments)
+    return a + b >= c * (1 - _SLACK)
+
+
 def exported_inertial(model: Model, b: int) -> Inertial:
     """The inertial body `b` of `model` is exported with (see the module notes)."""
     mass, com = float(model.mass[b]), np.asarray(model.com[b], float)
     inertia = np.array(model.inertia[b], float)
     if mass == 0 and not np.any(inertia):
-        return Inertial(mass, com, inertia)
+        if model.kind[b] == FIXED:
+            return Inertial(mass, com, inertia)
+        return Inertial(MIN_MASS, com, MIN_MOMENT * np.eye(3))
     moments, axes = np.linalg.eigh(inertia)
     note = ""
     if not _triangle_ok(moments):
@@ -75,6 +89,10 @@ def exported_inertial(model: Model, b: int) -> Inertial:
             inertia[:2, :2] += (np.abs(inertia[:2, 2]).sum() + MIN_MOMENT) * np.eye(2)
             note = (f"{name}: spins only about its joint axis; transverse moments written as "
                     f"{inertia[0, 0]:.6g} kg m² (no effect on the dynamics)")
+        elif _flat(moments):
+            lo, mid, hi = moments
+            lift = max(0.5 * (hi * (1 + _SLACK) - lo - mid), 0.0)
+            inertia = axes @ np.diag([lo + lift, mid + lift, hi]) @ axes.T
         else:
             lo, mid, hi = moments
             lift = max(0.5 * (hi * (1 + _SLACK) - lo - mid), 0.0)

@@ -14,7 +14,8 @@ from mbmap.module_library.spherical import _arc_mass
 CHAINS = {"constant_link": "2 0 3", "prismatic": "1 3", "base_revolute": "2 3",
           "elbow_revolute": "3 3", "knuckle": "2 4", "wrist": "2 5",
           "parallel_elbow": "2 6 5", "five_bar": "2 7", "seven_bar": "2 8 5",
-          "spherical_parallel": "2 9"}
+          "spherical_parallel": "2 9", "stewart_platform": "2 11",
+          "four_leg_shoulder": "2 12"}
 
 
 def _asymmetric_spherical() -> dict:
@@ -57,6 +58,10 @@ def smooth_motion(model, t, rng, amplitude=0.3):
             centre[j] = 0.5 * (lo + hi) if np.isfinite(lo + hi) else 0.0
     A = rng.uniform(0.3, 1.0, (2, k)) * amplitude / 2
     A[:, [model.kind[b] == PRISMATIC for b in model.coord_body[:k]]] *= 0.3
+    for j, b in enumerate(model.coord_body[:k]):     # short strokes (the Stewart platform's
+        lo, hi = model.coord_lower[j], model.coord_upper[j]      # legs): within 40 % of them
+        if model.kind[b] == PRISMATIC and np.isfinite(lo + hi):
+            A[:, j] *= min(1.0, 0.4 * 0.5 * (hi - lo) / A[:, j].sum())
     w = rng.uniform(2.0, 7.0, (2, k))
     ph = rng.uniform(0, 2 * np.pi, (2, k))
     T = t[:, None]
