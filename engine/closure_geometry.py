@@ -1,5 +1,5 @@
 """Closure equations of a module's cuts in general 3-D form, from batched chain poses relative
-to the module's input frame I: residual, Jacobian and the acceleration bias (LOOPS.md §1–3).
+to the module's input frame I: residual, Jacobian and the acceleration bias (docs/loops.md §1–3).
 
 Shapes: n samples; m closure equations (two per planar or axis cut, three per point cut); n_coord module coordinates, actives
 first, then passives.

@@ -1,4 +1,4 @@
-"""Closed loops inside modules (LOOPS.md): passive joints from the closure equations, the
+"""Closed loops inside modules (docs/loops.md): passive joints from the closure equations, the
 first- and second-order influence coefficients, and the cut (pin) forces.
 
 Each loop is cut at a passive joint; `Φ(q_a, q_p) = 0` are the cut's closure equations in the

@@ -1,7 +1,7 @@
 """The closure kernel of modules closed by axis cuts only, every moving joint revolute (the 3-RRR
 spherical shoulder and any module of the same structure): the closure constrains orientations
 alone, so joint positions play no part and everything follows from unit vectors (the joint axes
-and each cut's two axes, LOOPS.md §1–3).
+and each cut's two axes, docs/loops.md §1–3).
 
 A body's rotation in the input frame I is multilinear in the cosines and sines of the joint
 angles θ_j = q_j + offset_j on its path: each revolute joint turns by Rz(θ) = T₀ + T₁ cos θ +

@@ -1,7 +1,7 @@
 """Module structures: the plain, immutable data a module type builds from its parameters.
 
 A structure holds bodies, the joint that carries each body, the module's output frame and
-the cuts that close its loops (MODULES.md, "Inside a module"). Body k is carried by joint k;
+the cuts that close its loops (docs/architecture.md, "Data flow"). Body k is carried by joint k;
 a joint's parent is a body of the same module with a lower index, or -1 for the module's
 input frame I. All geometry is in SI units, in the frames named in each field.
 """

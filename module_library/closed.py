@@ -1,4 +1,4 @@
-"""Planar closed-chain modules 6–8 of MODULES.md: parallel elbow (four-bar), five-bar and
+"""Planar closed-chain modules 6–8 (docs/modules.md): parallel elbow (four-bar), five-bar and
 seven-bar. They move in the input x–z plane with joint axes along the input y (module_library
 .planar gives the angle convention). Each loop is cut at one passive joint and closed by the
 two in-plane equations of the cut point; `branch` parameters pick the assembly mode (+1: the

@@ -1,6 +1,6 @@
 """Planar geometry shared by the closed-chain modules: they move in the input frame's x–z
 plane, joint axes along the input y. An absolute angle phi about +y points a link along
-(cos phi, -sin phi) in (x, z): a positive angle turns +x towards -z (LOOPS.md).
+(cos phi, -sin phi) in (x, z): a positive angle turns +x towards -z (docs/loops.md).
 
 Points of the plane are complex numbers w = x − i z, so that the direction at angle phi is
 e^{i phi} and angles add by multiplication."""

@@ -1,4 +1,4 @@
-"""Serial modules 0–5 of MODULES.md.
+"""Serial modules 0–5 (docs/modules.md).
 
 Frames: each module's input frame I is fixed on what it is mounted on; its output frame O is
 fixed on its last body. With every joint at zero, each module's output frame is parallel to its

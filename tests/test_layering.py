@@ -1,4 +1,4 @@
-"""The layering contract of ARCHITECTURE.md: engine/ and module_library/ never import Qt,
+"""The layering contract of docs/architecture.md: engine/ and module_library/ never import Qt,
 pyqtgraph or h5py; projects/ never imports Qt. Checked on the source (every import statement)
 and at run time (importing the layer pulls none of them in)."""
 import ast

@@ -2,7 +2,7 @@
 plane about +y; its pivot P and absolute angle phi are given as functions of the actuated
 angles. Independent of the engine: plain analytic kinematics of each body's centre of mass.
 
-Angle convention (LOOPS.md): a link at angle phi points along u(phi) = (cos phi, -sin phi).
+Angle convention (docs/loops.md): a link at angle phi points along u(phi) = (cos phi, -sin phi).
 """
 import numpy as np
 

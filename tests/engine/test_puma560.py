@@ -1,5 +1,5 @@
 """The PUMA 560 built from library modules (2 3 3 5) against the independent reference
-(Pinocchio / Robotics Toolbox, ../shared/reference/puma560_reference.json).
+(Pinocchio / Robotics Toolbox, tests/data/puma560_reference.json, see tests/data/README.md).
 Tolerance: 1e-9 relative to the largest reference value of each set."""
 import json
 from dataclasses import replace
