@@ -94,9 +94,11 @@ def _parse(path, lines, keep, ncol):
     if not data_lines:
         raise ProjectFileError(f"{path}: no data lines after the header")
     try:
-        return np.loadtxt(data_lines, delimiter=",", dtype=np.float64, ndmin=2)
+        data = np.loadtxt(data_lines, delimiter=",", dtype=np.float64, ndmin=2)
+        if data.shape[1] == ncol:
+            return data
     except ValueError:
-        pass
+        pass                                 # every line as long as the header, or the line at fault
     header = [h.strip() for h in lines[keep[0]].split(",")]
     for i in keep[1:]:                       # error path only: find the first bad line
         cells = lines[i].split(",")

@@ -40,6 +40,7 @@ def test_import_with_velocities_and_accelerations(tmp_path):
 
 @pytest.mark.parametrize("text, match", [
     ("time,j1,j2\n0,0,0\n1,1\n", r"line 3: 2 values, expected 3"),
+    ("time,j1,j2\n0\n1\n2\n", r"line 2: 1 values, expected 3"),      # every line short
     ("time,j1,j2\n0,0,0\n1,x,1\n", r"line 3, column 2 \('j1'\): 'x' is not a number"),
     ("time,j1,j2\n0,0,0\n1,nan,1\n2,0,0\n", r"line 3, column 2 \('j1'\): value nan is not finite"),
     ("time,j1,j2\n0,0,0\n1,1,1\n1,2,2\n", r"line 4: time 1 s is not after"),

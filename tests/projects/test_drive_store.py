@@ -42,6 +42,7 @@ def test_size_prints_stores_and_goes_stale(t3_file, cli):
     assert drive_store.read_selection(t3_file)["stale"] == []
     assert "drive_selection: current" in cli("info", t3_file)[1]
 
+    project = load_project(t3_file)          # as the run left it (a save of an older read is refused)
     spec = project.trajectories["default"]
     changed = replace(project, trajectories={**project.trajectories,
                                              "default": TrajectorySpec(spec.kind, spec.params, rate=50.0)})
