@@ -23,14 +23,13 @@ import numpy as np
 
 from mbmap.engine.errors import MBMAPError, ProjectFileError
 
-from . import cli_catalog, cli_completion, cli_failure, cli_size
+from . import cli_catalog, cli_completion, cli_failure, cli_size, cli_sweep
 from .cli_logging import command_output
-from .cli_output import output_path, silence_closed_pipe, writes_to_stdout
-from .version import MBMAP_VERSION
+from .cli_output import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_NO_GUI,  # noqa: F401
+                         EXIT_OK, EXIT_USAGE, output_path, progress_bar, say, silence_closed_pipe,
+                         writes_to_stdout)
 from .safe_text import printable
-
-EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
-EXIT_USAGE = 64                    # sysexits.h EX_USAGE: the command line is malformed
+from .version import MBMAP_VERSION
 
 
 class _ArgError(Exception):
@@ -141,24 +140,7 @@ def _parser() -> argparse.ArgumentParser:
 
     cli_size.add_parser(sub)            # mbmap size: actuator selection (projects.cli_size)
 
-    s = sub.add_parser("sweep", help="evaluate a design sweep's candidates on Dask (or serially) "
-                       "into the project; run again to resume")
-    s.add_argument("project", metavar="PROJECT")
-    s.add_argument("--define", metavar="SWEEP.json", help="store this sweep definition first")
-    s.add_argument("--name", help="which stored sweep (default: the only one)")
-    s.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. "
-                   "tcp://10.0.0.5:8786 (default: a local cluster)")
-    s.add_argument("--workers", type=int, metavar="N", help="local cluster worker processes "
-                   "(default: the CPU count, at most 8)")
-    s.add_argument("--serial", action="store_true", help="evaluate in this process, without Dask")
-    s.add_argument("--restart", action="store_true", help="discard the stored records of the "
-                   "sweep and start over")
-    s.add_argument("--list", action="store_true", help="list the stored sweeps and stop")
-    s.add_argument("--export-definition", metavar="OUT.json", help="write the stored sweep's "
-                   "definition (base robot and task inline) as JSON and stop")
-    s.add_argument("--delete", action="store_true", help="delete the sweep named by --name")
-    s.add_argument("--quiet", "-q", action="store_true", help="no progress, no summary")
-    s.set_defaults(func=_cmd_sweep)
+    cli_sweep.add_command(sub)
 
     s = sub.add_parser("gui", help="open the desktop app")
     s.add_argument("project", nargs="?", metavar="PROJECT")
@@ -174,18 +156,6 @@ def _parser() -> argparse.ArgumentParser:
         command.add_argument("--verbose", "-v", action="count", default=argparse.SUPPRESS,
                              help="log what runs, files and sweeps do (-vv: in detail)")
     return p
-
-
-def _progress(args, label: str, unit: str = "sample"):
-    from .progress import Progress
-    return Progress(label, unit, enabled=not getattr(args, "quiet", False))
-
-
-def _out(args, text: str) -> None:
-    """A progress or success message: on stdout, or on stderr when stdout carries a file."""
-    if not getattr(args, "quiet", False):
-        stream = sys.stderr if getattr(args, "stdout_taken", False) else sys.stdout
-        print(printable(text), file=stream)
 
 
 # ---------------------------------------------------------------- commands
@@ -228,34 +198,34 @@ def _cmd_new(args) -> int:
         raise type(exc)(f"{source}: {exc}") from None
     save_project(project, args.out)
     spec = project.trajectories["default"]
-    _out(args, f"{args.out}: new project, robot '{robot.name}' ({len(robot.modules)} modules), "
+    say(args, f"{args.out}: new project, robot '{robot.name}' ({len(robot.modules)} modules), "
                f"trajectory 'default' ({spec.kind}, {spec.params['duration']:g} s at {spec.rate:g} Hz)")
     if args.run:
-        bar = _progress(args, "new --run")
+        bar = progress_bar(args, "new --run")
         try:
             infos = run_project(args.out, ["default"], progress=bar)
         finally:
             bar.close()
-        _out(args, f"{args.out}: computed 'default' ({infos['default'].n_samples} samples)")
+        say(args, f"{args.out}: computed 'default' ({infos['default'].n_samples} samples)")
     return EXIT_OK
 
 
 def _cmd_run(args) -> int:
     from .runner import run_project
-    bar = _progress(args, "run")
+    bar = progress_bar(args, "run")
     try:
         infos = run_project(args.project, args.trajectory, progress=bar, jacobian=args.jacobian)
     finally:
         bar.close()
     for name, info in infos.items():
-        _out(args, f"{args.project}: '{name}': {info.n_samples} samples in {info.seconds:.2f} s")
+        say(args, f"{args.project}: '{name}': {info.n_samples} samples in {info.seconds:.2f} s")
     return EXIT_OK
 
 
 def _cmd_info(args) -> int:
     from .info import describe
     text, problem = describe(args.project)
-    _out(args, text)
+    say(args, text)
     if problem:
         raise problem
     return EXIT_OK
@@ -302,11 +272,11 @@ def _export_to(args, project, path, out) -> None:
     from . import csv_io, h5file, robot_json
     if args.robot_json:
         robot_json.save(project.robot, path)
-        _out(args, f"{out}: robot description '{project.robot.name}'")
+        say(args, f"{out}: robot description '{project.robot.name}'")
     elif args.mjcf:
         from .mjcf import export_mjcf
         export_mjcf(project.robot.build(), path, project.robot.name)
-        _out(args, f"{out}: robot '{project.robot.name}' as MJCF")
+        say(args, f"{out}: robot '{project.robot.name}' as MJCF")
     elif args.urdf:
         from .urdf import export_urdf
         model = project.robot.build()
@@ -316,18 +286,18 @@ def _export_to(args, project, path, out) -> None:
             limits = joint_limits(args.project, model.active_names)
         written = export_urdf(model, path, project.robot.name, ros=args.ros, limits=limits)
         shown = [out] if path != out else written
-        _out(args, f"{', '.join(shown)}: robot '{project.robot.name}' as URDF"
+        say(args, f"{', '.join(shown)}: robot '{project.robot.name}' as URDF"
              + ("" if not args.ros else ", effort and velocity limits from the stored drive "
                 "selection" if limits is not None else ", no stored drive selection (mbmap size): "
                 "effort and velocity limits are placeholders"))
     elif args.h5:
         names = h5file.export_results(args.project, path, None if args.result is None else [args.result])
-        _out(args, f"{out}: results {', '.join(names)}")
+        say(args, f"{out}: results {', '.join(names)}")
     else:
         name = _pick_result(project, args.result)
         fields = None if not args.fields else [f.strip() for f in args.fields.split(",") if f.strip()]
         headers = csv_io.export_result_csv(args.project, name, path, fields)
-        _out(args, f"{out}: result '{name}', {project.results[name].n_samples} rows, "
+        say(args, f"{out}: result '{name}', {project.results[name].n_samples} rows, "
                    f"{len(headers)} columns")
 
 
@@ -351,7 +321,7 @@ def _cmd_import_csv(args) -> int:
         raise type(exc)(f"{args.csv}: {exc}") from None
     project.add_trajectory(name, spec)
     save_project(project, args.project)
-    _out(args, f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
+    say(args, f"{args.project}: trajectory {name!r} from {args.csv} ({traj.n_samples} samples, "
                f"{traj.duration:g} s)")
     return EXIT_OK
 
@@ -385,13 +355,13 @@ def _cmd_compare(args) -> int:
         task = dc.replace(task, duration=args.duration)
     if args.duration is not None and not args.duration > 0:
         raise MBMAPError(f"--duration must be > 0 s, got {args.duration}")
-    bar = _progress(args, "compare", "candidate")
+    bar = progress_bar(args, "compare", "candidate")
     try:
         rows = compare.compare(candidates, task, progress=bar)
     finally:
         bar.close()
     args.stdout_taken = writes_to_stdout(args.csv)
-    _out(args, compare.table(rows))
+    say(args, compare.table(rows))
     if args.csv:
         with output_path(args.csv, ".csv") as path:
             compare.write_csv(rows, path)
@@ -400,38 +370,38 @@ def _cmd_compare(args) -> int:
 
 def _cmd_simulate(args) -> int:
     from .simulation import simulate_into_project
-    integration = _progress(args, "simulate", unit="ms")
+    integration = progress_bar(args, "simulate", unit="ms")
 
     def sim_progress(t, duration):
         integration(int(round(1000 * t)), int(round(1000 * duration)))    # simulated time [ms]
-    bar = _progress(args, "simulate: results")
+    bar = progress_bar(args, "simulate: results")
     try:
         sim, _ = simulate_into_project(args.project, args.name, args.duration, track=args.track,
                                        progress=bar, sim_progress=sim_progress)
     finally:
         integration.close()
         bar.close()
-    _out(args, f"{args.project}: simulated {sim.simulated:.6g} s of {args.duration:g} s "
+    say(args, f"{args.project}: simulated {sim.simulated:.6g} s of {args.duration:g} s "
          f"({sim.n_evaluations} dynamics evaluations, closure residual ≤ "
          f"{sim.closure_residual.max():.2g} m) into trajectory '{args.name}' with its results")
     if sim.stop_reason:
-        _out(args, f"{args.project}: the simulation stopped early: {sim.stop_reason}")
+        say(args, f"{args.project}: the simulation stopped early: {sim.stop_reason}")
     return EXIT_OK
 
 
 def _cmd_analyze(args) -> int:
     from . import analysis_store
     if args.actuator_failure:
-        bar = _progress(args, "analyze", "analysis")
+        bar = progress_bar(args, "analyze", "analysis")
         try:
-            return cli_failure.run(args, progress=bar, out=lambda text: _out(args, text))
+            return cli_failure.run(args, progress=bar, out=lambda text: say(args, text))
         finally:
             bar.close()
     if args.reach is None and args.payload_limits is None:
         raise MBMAPError("mbmap analyze: give --reach N, --payload-limits E1,E2,... "
                          "or --actuator-failure")
     stages = [s for s in (args.reach, args.payload_limits) if s is not None]
-    bar = _progress(args, "analyze", "analysis")
+    bar = progress_bar(args, "analyze", "analysis")
     try:
         return _analyses(args, analysis_store, bar, len(stages))
     finally:
@@ -446,7 +416,7 @@ def _analyses(args, analysis_store, bar, n_stages: int) -> int:
         ws = analysis_store.store_reach_map(args.project, args.reach)
         bar(1, n_stages)
         valid = int(ws["valid"].sum())
-        _out(args, f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
+        say(args, f"{args.project}: reach map of {args.reach} poses ({valid} assemble), farthest "
                    f"tool point {float(np.max(np.linalg.norm(ws['points'][ws['valid']], axis=1), initial=0)):.4g} m")
     if args.payload_limits is not None:
         try:
@@ -455,70 +425,8 @@ def _analyses(args, analysis_store, bar, n_stages: int) -> int:
             raise MBMAPError(f"--payload-limits: not numbers: {args.payload_limits!r}") from None
         cap = analysis_store.store_payload_capacity(args.project, limits, args.trajectory)
         bar(n_stages, n_stages)
-        _out(args, f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
+        say(args, f"{args.project}: payload capacity {cap['mass']:.4g} kg over trajectory "
                    f"'{args.trajectory}' (limited by joint {cap['joint'] + 1} at t = {cap['time']:.4g} s)")
-    return EXIT_OK
-
-
-def _cmd_sweep(args) -> int:
-    from .sweep_run import define_sweep, remove_sweep, run_sweep
-    from .sweep_spec import write_definition
-    from .sweep_store import read_sweep, sweep_names
-    if args.list:
-        for name in sweep_names(args.project):
-            tab = read_sweep(args.project, name)
-            _out(args, f"{name}: {tab.n_evaluated}/{tab.n_candidates} candidates evaluated"
-                       f"{'' if tab.complete else ' (incomplete: run again to resume)'}")
-        return EXIT_OK
-    if args.export_definition:
-        tab = read_sweep(args.project, args.name)
-        args.stdout_taken = writes_to_stdout(args.export_definition)
-        with output_path(args.export_definition, ".json") as path:
-            write_definition(tab.definition_text, path)
-        _out(args, f"{args.export_definition}: definition of sweep {tab.name!r}")
-        return EXIT_OK
-    if args.delete:
-        if not args.name:
-            raise MBMAPError("mbmap sweep --delete: name the sweep with --name")
-        remove_sweep(args.project, args.name)
-        _out(args, f"{args.project}: sweep {args.name!r} deleted")
-        return EXIT_OK
-    if args.workers is not None and args.workers < 1:
-        raise MBMAPError(f"--workers: needs at least 1 worker, got {args.workers}")
-    name = args.name
-    if args.define:
-        try:
-            with open(args.define, encoding="utf-8") as f:
-                text = f.read()
-        except OSError as exc:
-            raise MBMAPError(f"{args.define}: cannot read the sweep definition ({exc.strerror})") from None
-        name = define_sweep(args.project, text, restart=args.restart, source=args.define).name
-    elif args.restart:
-        raise MBMAPError("mbmap sweep --restart: give the definition again with --define")
-    line = _progress(args, f"sweep {name or ''}".strip(), "candidate")
-    try:
-        s = run_sweep(args.project, name, scheduler=args.scheduler, workers=args.workers,
-                      serial=args.serial, progress=line.sweep)
-    except KeyboardInterrupt:
-        line.close()
-        print("mbmap sweep: interrupted; the candidates evaluated so far are kept (run again "
-              "to resume)", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    finally:
-        line.close()
-    _out(args, f"{args.project}: sweep {s.name!r}: {s.n_evaluated}/{s.n_candidates} candidates "
-               f"({s.n_this_run} now, {s.n_resumed} resumed; {s.n_failed} failed, "
-               f"{s.n_over_limit} over a limit) in {s.seconds:.1f} s"
-               + (f" on {s.workers}" if s.workers else "; already complete"))
-    for k, (index, value) in enumerate(s.best, start=1):
-        _out(args, f"  best {k}: candidate {index} ({value:.4g})")
-    for e in s.errors:
-        print(printable(f"mbmap sweep: warning: a task failed, its candidates stay to do: {e}",
-                        newlines=False), file=sys.stderr)
-    if not s.complete:
-        print(f"mbmap sweep: {s.n_candidates - s.n_evaluated} candidates still to do; run "
-              "again to resume", file=sys.stderr)
-        return EXIT_BAD_INPUT
     return EXIT_OK
 
 

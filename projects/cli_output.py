@@ -8,7 +8,12 @@ import sys
 import tempfile
 from contextlib import contextmanager
 
+from .safe_text import printable
+
 STDOUT = "-"
+# exit codes of every command (docs/cli.md)
+EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_NO_GUI, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+EXIT_USAGE = 64                    # sysexits.h EX_USAGE: the command line is malformed
 EXIT_BROKEN_PIPE = 141            # 128 + SIGPIPE, as a program the signal had ended
 
 
@@ -42,3 +47,17 @@ def silence_closed_pipe() -> int:
     except (OSError, ValueError):
         pass
     return EXIT_BROKEN_PIPE
+
+
+def progress_bar(args, label: str, unit: str = "sample"):
+    """The progress(done, total) callback of a command (projects.progress), silent with -q."""
+    from .progress import Progress
+    return Progress(label, unit, enabled=not getattr(args, "quiet", False))
+
+
+def say(args, text: str) -> None:
+    """A progress or success message: on stdout, or on stderr when stdout carries a file;
+    control characters escaped; nothing with -q."""
+    if not getattr(args, "quiet", False):
+        stream = sys.stderr if getattr(args, "stdout_taken", False) else sys.stdout
+        print(printable(text), file=stream)
